@@ -87,8 +87,10 @@ fn default_scheme_runs_the_thesis_case_to_two_seconds_without_blow_up_or_lodged_
     eprintln!("ghosts: {}", sim.statistics.ghosts);
 }
 
-/// Front, column height and kinetic energy every 10 steps (0.01 s) up to 1.2 s, and the time at
-/// which the mechanical energy first rose by more than 1 % over 0.05 s (1.2 s if it never did).
+/// Front, column height and kinetic energy every 10 steps (0.01 s) up to 1.2 s, and the onset of
+/// instability: the earlier of the time at which the mechanical energy first rose by more than 1 %
+/// over 0.05 s and the first time a fluid particle was faster than the speed limit (1.2 s if
+/// neither happened).
 fn history(preset: Preset) -> (Vec<[f64; 3]>, f64) {
     let mut case = common::shipped_case("dam_break_2d.toml");
     case.scheme = SchemeOptions::preset(preset);
@@ -100,9 +102,13 @@ fn history(preset: Preset) -> (Vec<[f64; 3]>, f64) {
         mechanical_energy(&sim.particles, case.density, l0, &sim.parameters.gravity)
     };
     let (mut samples, mut last_energy, mut energy_rise) = (Vec::new(), energy(&sim), 1.2f64);
+    let mut speed_onset = 1.2f64;
     while !sim.finished() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
         let p = &sim.particles;
+        if max_fluid_speed(p) > speed_limit() && speed_onset == 1.2 {
+            speed_onset = sim.time;
+        }
         if sim.statistics.steps % 10 == 0 {
             samples.push([
                 front_position(p, 2.1 * l0, rows[0].0),
@@ -118,7 +124,7 @@ fn history(preset: Preset) -> (Vec<[f64; 3]>, f64) {
             last_energy = e;
         }
     }
-    (samples, energy_rise)
+    (samples, energy_rise.min(speed_onset))
 }
 
 /// Mean of each quantity over consecutive 0.1 s windows (10 samples each).
@@ -135,9 +141,13 @@ fn window_means(samples: &[[f64; 3]]) -> Vec<[f64; 3]> {
 /// differs pointwise by up to 12 % in column height at t = 1.0 s, `docs/validation.md`). So up to
 /// 1.2 s the front and the kinetic energy are compared by their means over 0.1 s windows, relative
 /// to the quantity's scale (its largest window mean): `max_w |q̄_default − q̄_book| / max_w |q̄_book|
-/// ≤ 5 %`, over the windows that end before the `book` preset's mechanical energy first rises (its
-/// instability has begun there: on this case its energy grows by ≈ 7 % between 1.10 and 1.15 s and
-/// it blows up at ≈ 1.3 s; the default's energy only falls, checked above to 2 s). The column
+/// ≤ 5 %`, over the windows that end before the `book` preset's instability begins: its mechanical
+/// energy first rises by more than 1 % over 0.05 s, or a fluid particle first exceeds the speed
+/// limit 3·sqrt(2gH), whichever comes first. Its blow-up moves with round-off (1.13–1.52 s over
+/// builds and solvers; with one build's round-off its energy grew by ≈ 7 % between 1.10 and 1.15 s,
+/// with another its kinetic energy rose by a quarter over 1.1–1.2 s, from 1.13 s over the speed
+/// limit, before its mechanical energy rose by 1 % at 1.70 s); the default's energy only falls,
+/// checked above to 2 s. The column
 /// height is printed but not held to 5 % after the impact: it falls below 12 l0 by 0.6 s, where one
 /// particle row is already 8 % of it, and the return wave's run-up on the wall (1.1–1.2 s) makes it
 /// jump by 0.1 m within a few steps.
@@ -147,10 +157,10 @@ fn stabilisation_leaves_the_flow_before_1_2_s_within_5_percent_of_the_book() {
         (history(Preset::Default), history(Preset::Book));
     assert_eq!(
         default_rise, 1.2,
-        "the default scheme's mechanical energy rose at t = {default_rise:.2} s"
+        "the default scheme became unstable at t = {default_rise:.2} s"
     );
     let windows = ((book_rise + 1e-9) / 0.1).floor() as usize;
-    eprintln!("book preset: mechanical energy first rises at t = {book_rise:.2} s; comparing {windows} windows of 0.1 s");
+    eprintln!("book preset: unstable from t = {book_rise:.3} s (1.2: not before); comparing {windows} windows of 0.1 s");
     assert!(windows >= 10, "the book preset went unstable before 1.0 s");
     let names = ["front", "column height", "kinetic energy"];
     let (default_means, book_means) = (window_means(&default), window_means(&book));

@@ -75,6 +75,48 @@ fn ppe_check(case: &Case, min_unknowns: usize) {
     }
 }
 
+/// The thesis geometry at l0 = 2.5 mm (about 2.4·10⁴ unknowns, so the multigrid has five levels and
+/// its W-cycle visits three of them twice): multigrid-preconditioned CG agrees with sparse Cholesky.
+#[test]
+fn multigrid_cg_matches_cholesky_with_five_levels() {
+    let mut case = common::shipped_case("dam_break_2d.toml");
+    case.spacing = 0.0025;
+    case.time_step = mps_core::time::TimeStepping::Fixed { dt: 2.5e-4 };
+    let mut sim = Simulation::<2>::from_case(&case);
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let system = &sim.workspace.system;
+    assert!(system.len() > 20_000, "{} unknowns", system.len());
+    let mut workspace = SolverWorkspace::default();
+    let (mut direct, mut iterative) = (Vec::new(), Vec::new());
+    Solver::Direct
+        .solve(system, &mut workspace, &mut direct)
+        .unwrap();
+    let cg = Solver::ConjugateGradient {
+        preconditioner: Preconditioner::Multigrid,
+        tolerance: 1e-10,
+        max_iterations: 200,
+        warm_start: false,
+    };
+    let report = cg.solve(system, &mut workspace, &mut iterative).unwrap();
+    let norm: f64 = direct.iter().map(|d| d * d).sum::<f64>().sqrt();
+    let difference: f64 = direct
+        .iter()
+        .zip(&iterative)
+        .map(|(d, c)| (d - c).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    eprintln!(
+        "{} unknowns, multigrid: {} iterations, ‖p − p_direct‖/‖p_direct‖ = {:e}",
+        system.len(),
+        report.iterations,
+        difference / norm
+    );
+    assert!(difference / norm <= 1e-6);
+    assert!(report.relative_residual <= 1e-10);
+}
+
 /// Bitwise state after `steps` steps on `threads` threads.
 fn state_after(case: &Case, steps: usize, threads: usize) -> Vec<u64> {
     common::with_threads(threads, || {

@@ -5,12 +5,21 @@
 //! below in blocks of 2^D. Prolongation `P` is piecewise constant, restriction is `Pᵀ`, coarse
 //! operators are Galerkin products `A_c = Pᵀ A P` (entry sums over aggregates); every level's matrix,
 //! the finest included, is held in single precision ([`Multigrid`]). One application is a
-//! V-cycle from a zero guess: one damped-Jacobi sweep (ω = 0.9; from a zero guess it needs no
-//! product), restriction of the residual, recursion, prolongation of the coarse correction scaled by
-//! 1.7, one more sweep; the coarsest level (≤ 400 unknowns) is solved by sparse Cholesky. Same
-//! smoother before and after the correction, exact coarsest solve, so the cycle is a symmetric
-//! positive definite operator (`multigrid_is_symmetric_positive_definite`). Every loop is a row-wise
-//! gather or sequential, so results do not depend on the thread count.
+//! W-cycle from a zero guess: one damped-Jacobi sweep (ω = 0.9; from a zero guess it needs no
+//! product), restriction of the residual, two visits of the level below (the second solves for the
+//! residual the first left, `x_c += B_c (r_c − A_c x_c)`; the level above the coarsest is visited
+//! once, its coarse solve being exact), prolongation of the coarse correction scaled by 1.7, one
+//! more sweep; the coarsest level (≤ 400 unknowns) is solved by sparse Cholesky. Same smoother
+//! before and after the correction, exact coarsest solve, so the cycle is a symmetric operator; it
+//! is positive definite because two visits turn a coarse cycle with `eig(B_c A_c) = μ ∈ (0, 2)` into
+//! one with `2μ − μ² ∈ (0, 1]`, which the over-correction 1.7 < 2 keeps in range one level up
+//! (`multigrid_is_symmetric_positive_definite`). Every level below is visited twice: a second visit
+//! of a V-cycle built with this over-correction is not safe, its μ can exceed 2 (measured: CG breaks
+//! down on the dam break). Piecewise-constant aggregation with a V-cycle needs more iterations the more
+//! levels there are (17, 22, 28 at 10⁴, 10⁵, 10⁶ unknowns in 2D); the W-cycle's coarse levels cost
+//! little in 2D (a quarter of the unknowns per level, visited twice as often) and keep the count
+//! low (`docs/performance.md`). Every loop is a row-wise gather or sequential, so results do not
+//! depend on the thread count.
 //!
 //! # References
 //! Notay, Y. (2010), An aggregation-based algebraic multigrid method, *Electron. Trans. Numer. Anal.*
@@ -128,19 +137,23 @@ struct Level {
     cell: Vec<[i64; 3]>,
 }
 
-/// Vectors of one level used by a V-cycle.
+/// Vectors of one level used by a cycle.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
     rhs: Vec<f64>,
     x: Vec<f64>,
     residual: Vec<f64>,
+    /// The first visit's solution, while the second visit runs (W-cycle).
+    first: Vec<f64>,
+    /// The level's right-hand side, while the second visit solves for the residual (W-cycle).
+    saved: Vec<f64>,
 }
 
 /// The multigrid hierarchy, rebuilt from each step's matrix.
 ///
 /// Every level's matrix is stored in single precision (the finest as a copy of the pressure
 /// system's values rounded to f32, the coarse ones as their Galerkin sums, taken in f64, rounded to
-/// f32); products and sums are in f64. The cycle is then exactly the V-cycle of these rounded
+/// f32); products and sums are in f64. The cycle is then exactly the W-cycle of these rounded
 /// matrices: still a fixed symmetric positive definite operator (each rounded matrix is symmetric,
 /// and the relative rounding, 6·10⁻⁸, is far below the diagonal dominance that `α/Δt²` adds), so CG
 /// converges as before, to the double-precision system, while the sparse products, which are bound
@@ -235,6 +248,8 @@ impl Multigrid {
             s.rhs.resize(n, 0.0);
             s.x.resize(n, 0.0);
             s.residual.resize(n, 0.0);
+            s.first.resize(n, 0.0);
+            s.saved.resize(n, 0.0);
         }
         drop(scratch);
         self.levels = levels;
@@ -242,7 +257,7 @@ impl Multigrid {
         Ok(())
     }
 
-    /// The V-cycle as a preconditioner for `fine`, the matrix the hierarchy was built from.
+    /// The W-cycle as a preconditioner for `fine`, the matrix the hierarchy was built from.
     pub fn cycle_for<'a>(&'a self, fine: SparseRowMatRef<'a, u32, f64>) -> MultigridCycle<'a> {
         MultigridCycle {
             fine,
@@ -300,12 +315,33 @@ impl Multigrid {
         csr
     }
 
-    /// One V-cycle: `scratch[0].x ≈ A⁻¹ scratch[0].rhs`.
+    /// One cycle: `scratch[0].x ≈ A⁻¹ scratch[0].rhs`.
     fn cycle(&self, fine_matrix: SparseRowMatRef<'_, u32, f64>, scratch: &mut [Scratch]) {
+        self.cycle_level(0, fine_matrix, scratch);
+    }
+
+    /// The cycle from level `k` down: `scratch[k].x ≈ A_k⁻¹ scratch[k].rhs`.
+    fn cycle_level(
+        &self,
+        k: usize,
+        fine_matrix: SparseRowMatRef<'_, u32, f64>,
+        scratch: &mut [Scratch],
+    ) {
         let last = self.levels.len() - 1;
-        for k in 0..last {
+        if k == last {
+            let s = &mut scratch[last];
+            s.x.copy_from_slice(&s.rhs);
+            let n = s.x.len();
+            self.coarsest
+                .as_ref()
+                .expect("built")
+                .solve_in_place(MatMut::from_column_major_slice_mut(&mut s.x, n, 1));
+            return;
+        }
+        let (level, rows) = (&self.levels[k], self.rows(k, fine_matrix));
+        {
             let (fine, coarse) = scratch.split_at_mut(k + 1);
-            let (s, level, rows) = (&mut fine[k], &self.levels[k], self.rows(k, fine_matrix));
+            let s = &mut fine[k];
             // First sweep from x = 0: x = ω D⁻¹ rhs, no product needed.
             let (x, rhs) = (&mut s.x, &s.rhs);
             x.par_iter_mut()
@@ -314,35 +350,49 @@ impl Multigrid {
                 .zip(&level.inverse_diagonal)
                 .for_each(|((x, b), d)| *x = OMEGA * d * b);
             residual(rows, s);
-            coarse[0]
-                .rhs
+            restrict(level, &s.residual, &mut coarse[0].rhs);
+        }
+        self.cycle_level(k + 1, fine_matrix, scratch);
+        if k + 1 < last {
+            // W-cycle: a second visit of the level below, x_c += B_c (rhs_c − A_c x_c).
+            let coarse_rows = self.rows(k + 1, fine_matrix);
+            let c = &mut scratch[k + 1];
+            std::mem::swap(&mut c.first, &mut c.x);
+            std::mem::swap(&mut c.saved, &mut c.rhs);
+            let (first, saved) = (&c.first, &c.saved);
+            c.rhs
                 .par_iter_mut()
                 .with_min_len(MIN_ROWS_PER_TASK)
                 .enumerate()
-                .for_each(|(c, b)| {
-                    let members = &level.members
-                        [level.member_ptr[c] as usize..level.member_ptr[c + 1] as usize];
-                    *b = members.iter().map(|&i| s.residual[i as usize]).sum();
-                });
-        }
-        let s = &mut scratch[last];
-        s.x.copy_from_slice(&s.rhs);
-        let n = s.x.len();
-        self.coarsest
-            .as_ref()
-            .expect("built")
-            .solve_in_place(MatMut::from_column_major_slice_mut(&mut s.x, n, 1));
-        for k in (0..last).rev() {
-            let (fine, coarse) = scratch.split_at_mut(k + 1);
-            let (s, level, correction) = (&mut fine[k], &self.levels[k], &coarse[0].x);
-            let rows = self.rows(k, fine_matrix);
-            s.x.par_iter_mut()
+                .for_each(|(i, r)| *r = saved[i] - coarse_rows.dot(i, first));
+            self.cycle_level(k + 1, fine_matrix, scratch);
+            let c = &mut scratch[k + 1];
+            c.x.par_iter_mut()
                 .with_min_len(MIN_ROWS_PER_TASK)
-                .zip(&level.aggregate)
-                .for_each(|(x, &c)| *x += OVER_CORRECTION * correction[c as usize]);
-            smooth(level, rows, s);
+                .zip(&c.first)
+                .for_each(|(x, f)| *x += f);
         }
+        let (fine, coarse) = scratch.split_at_mut(k + 1);
+        let (s, correction) = (&mut fine[k], &coarse[0].x);
+        s.x.par_iter_mut()
+            .with_min_len(MIN_ROWS_PER_TASK)
+            .zip(&level.aggregate)
+            .for_each(|(x, &c)| *x += OVER_CORRECTION * correction[c as usize]);
+        smooth(level, rows, s);
     }
+}
+
+/// `coarse = Pᵀ residual` (sums over each aggregate's members).
+fn restrict(level: &Level, residual: &[f64], coarse: &mut [f64]) {
+    coarse
+        .par_iter_mut()
+        .with_min_len(MIN_ROWS_PER_TASK)
+        .enumerate()
+        .for_each(|(c, b)| {
+            let members =
+                &level.members[level.member_ptr[c] as usize..level.member_ptr[c + 1] as usize];
+            *b = members.iter().map(|&i| residual[i as usize]).sum();
+        });
 }
 
 /// `residual = rhs − A x`.
@@ -438,11 +488,12 @@ mod tests {
 
     #[test]
     fn multigrid_is_symmetric_positive_definite() {
-        // 30 × 30 = 900 unknowns: three levels above the direct one.
-        let (a, cells) = poisson(30);
+        // 90 × 90 = 8100 unknowns: levels of 8100, 2025, 529 and 144 unknowns, so the W-cycle
+        // visits two levels twice.
+        let (a, cells) = poisson(90);
         let mut mg = Multigrid::default();
         mg.build(a.as_ref(), &cells).unwrap();
-        assert!(mg.levels.len() >= 2, "{} levels", mg.levels.len());
+        assert_eq!(mg.levels.len(), 4);
         let mg = mg.cycle_for(a.as_ref());
         let n = a.nrows();
         let basis = |k: usize| {

@@ -27,7 +27,7 @@ pub enum Preconditioner {
     Jacobi,
     /// Incomplete Cholesky without fill, IC(0) (see [`IncompleteCholesky`]).
     IncompleteCholesky,
-    /// Aggregation multigrid V-cycle (see [`Multigrid`]).
+    /// Aggregation multigrid W-cycle (see [`Multigrid`]).
     Multigrid,
 }
 
