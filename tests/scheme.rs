@@ -43,8 +43,7 @@ fn ppe_check(case: &Case, min_unknowns: usize) {
     Solver::Direct
         .solve(system, &mut workspace, &mut direct)
         .unwrap();
-    let norm: f64 = direct.iter().map(|d| d * d).sum::<f64>().sqrt();
-    assert!(norm > 0.0);
+    assert!(direct.iter().any(|&d| d != 0.0));
     for preconditioner in [
         Preconditioner::None,
         Preconditioner::Jacobi,
@@ -59,20 +58,20 @@ fn ppe_check(case: &Case, min_unknowns: usize) {
         };
         let mut iterative = Vec::new();
         let report = cg.solve(system, &mut workspace, &mut iterative).unwrap();
-        let difference: f64 = direct
-            .iter()
-            .zip(&iterative)
-            .map(|(d, c)| (d - c).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let error = relative_difference(&iterative, &direct);
         eprintln!(
-            "{n} unknowns, {preconditioner:?}: {} iterations, ‖p − p_direct‖/‖p_direct‖ = {:e}",
-            report.iterations,
-            difference / norm
+            "{n} unknowns, {preconditioner:?}: {} iterations, ‖p − p_direct‖/‖p_direct‖ = {error:e}",
+            report.iterations
         );
-        assert!(difference / norm <= 1e-6, "{preconditioner:?}");
+        assert!(error <= 1e-6, "{preconditioner:?}");
         assert!(report.relative_residual <= 1e-10);
     }
+}
+
+/// `‖p − p_direct‖/‖p_direct‖`.
+fn relative_difference(p: &[f64], direct: &[f64]) -> f64 {
+    let norm = |v: &mut dyn Iterator<Item = f64>| v.map(|x| x * x).sum::<f64>().sqrt();
+    norm(&mut p.iter().zip(direct).map(|(a, b)| a - b)) / norm(&mut direct.iter().copied())
 }
 
 /// The thesis geometry at l0 = 2.5 mm (about 2.4·10⁴ unknowns, so the multigrid has five levels and
@@ -100,20 +99,13 @@ fn multigrid_cg_matches_cholesky_with_five_levels() {
         warm_start: false,
     };
     let report = cg.solve(system, &mut workspace, &mut iterative).unwrap();
-    let norm: f64 = direct.iter().map(|d| d * d).sum::<f64>().sqrt();
-    let difference: f64 = direct
-        .iter()
-        .zip(&iterative)
-        .map(|(d, c)| (d - c).powi(2))
-        .sum::<f64>()
-        .sqrt();
+    let error = relative_difference(&iterative, &direct);
     eprintln!(
-        "{} unknowns, multigrid: {} iterations, ‖p − p_direct‖/‖p_direct‖ = {:e}",
+        "{} unknowns, multigrid: {} iterations, ‖p − p_direct‖/‖p_direct‖ = {error:e}",
         system.len(),
-        report.iterations,
-        difference / norm
+        report.iterations
     );
-    assert!(difference / norm <= 1e-6);
+    assert!(error <= 1e-6);
     assert!(report.relative_residual <= 1e-10);
 }
 
@@ -163,6 +155,20 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
             "{solver:?} differs between 1 and 2 threads"
         );
     }
+}
+
+/// The multigrid on a system large enough for its loops to split across threads (2·10⁴ unknowns,
+/// more than one task of rows on the two finest levels) and deep enough for the W-cycle's second
+/// visits: the thesis geometry at l0 = 2.5 mm, 10 steps.
+#[test]
+fn multigrid_results_are_bitwise_identical_on_one_and_two_threads_at_20k_unknowns() {
+    let mut case = common::shipped_case("dam_break_2d.toml");
+    case.spacing = 0.0025;
+    case.time_step = mps_core::time::TimeStepping::Fixed { dt: 2.5e-4 };
+    assert!(
+        state_after(&case, 10, 1) == state_after(&case, 10, 2),
+        "multigrid differs between 1 and 2 threads"
+    );
 }
 
 /// Runs a hydrostatic case; returns (mean bottom-row pressure over t ≥ settle, ρ g h, max speed, H).
