@@ -41,17 +41,17 @@ pub fn wall_planes(tanks: &[Tank], spacing: f64, offset: f64) -> Vec<WallPlane> 
         if !tank.closed_top {
             extent[1].1 = tank.max[1];
         }
-        for axis in 0..dimension {
+        for (axis, &(low, high)) in rows.iter().enumerate() {
             planes.push(WallPlane {
                 axis,
-                position: rows[axis].0 + offset,
+                position: low + offset,
                 sign: 1.0,
                 extent: extent.clone(),
             });
             if axis != 1 || tank.closed_top {
                 planes.push(WallPlane {
                     axis,
-                    position: rows[axis].1 - offset,
+                    position: high - offset,
                     sign: -1.0,
                     extent: extent.clone(),
                 });

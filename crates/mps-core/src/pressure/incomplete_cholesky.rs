@@ -136,10 +136,10 @@ mod tests {
             column[c] = 1.0;
             ic.solve_in_place(column);
         }
-        for i in 0..n {
-            for j in 0..n {
+        for (i, row) in m.iter().enumerate() {
+            for (j, &value) in row.iter().enumerate() {
                 assert!(
-                    (m[i][j] - m[j][i]).abs() <= 1e-14 * m[i][i].abs(),
+                    (value - m[j][i]).abs() <= 1e-14 * row[i].abs(),
                     "M⁻¹ not symmetric at {i},{j}"
                 );
             }
