@@ -145,8 +145,6 @@ struct Scratch {
     residual: Vec<f64>,
     /// The first visit's solution, while the second visit runs (W-cycle).
     first: Vec<f64>,
-    /// The level's right-hand side, while the second visit solves for the residual (W-cycle).
-    saved: Vec<f64>,
 }
 
 /// The multigrid hierarchy, rebuilt from each step's matrix.
@@ -249,7 +247,6 @@ impl Multigrid {
             s.x.resize(n, 0.0);
             s.residual.resize(n, 0.0);
             s.first.resize(n, 0.0);
-            s.saved.resize(n, 0.0);
         }
         drop(scratch);
         self.levels = levels;
@@ -355,16 +352,10 @@ impl Multigrid {
         self.cycle_level(k + 1, fine_matrix, scratch);
         if k + 1 < last {
             // W-cycle: a second visit of the level below, x_c += B_c (rhs_c − A_c x_c).
-            let coarse_rows = self.rows(k + 1, fine_matrix);
             let c = &mut scratch[k + 1];
+            residual(self.rows(k + 1, fine_matrix), c);
             std::mem::swap(&mut c.first, &mut c.x);
-            std::mem::swap(&mut c.saved, &mut c.rhs);
-            let (first, saved) = (&c.first, &c.saved);
-            c.rhs
-                .par_iter_mut()
-                .with_min_len(MIN_ROWS_PER_TASK)
-                .enumerate()
-                .for_each(|(i, r)| *r = saved[i] - coarse_rows.dot(i, first));
+            std::mem::swap(&mut c.rhs, &mut c.residual);
             self.cycle_level(k + 1, fine_matrix, scratch);
             let c = &mut scratch[k + 1];
             c.x.par_iter_mut()
