@@ -413,7 +413,7 @@ fn smooth(level: &Level, matrix: Rows<'_>, s: &mut Scratch) {
 fn aggregate(level: &mut Level) -> Vec<[i64; 3]> {
     let n = level.cell.len();
     let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_by_key(|&i| (level.cell[i as usize], i));
+    order.sort_unstable_by_key(|&i| (level.cell[i as usize], i)); // (cell, index) keys are unique: one order
     level.aggregate.clear();
     level.aggregate.resize(n, 0);
     level.member_ptr.clear();
