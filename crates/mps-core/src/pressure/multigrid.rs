@@ -7,18 +7,18 @@
 //! the finest included, is held in single precision ([`Multigrid`]). One application is a
 //! W-cycle from a zero guess: one damped-Jacobi sweep (ω = 0.9; from a zero guess it needs no
 //! product), restriction of the residual, two visits of the level below (the second solves for the
-//! residual the first left, `x_c += B_c (r_c − A_c x_c)`; the level above the coarsest is visited
-//! once, its coarse solve being exact), prolongation of the coarse correction scaled by 1.7, one
-//! more sweep; the coarsest level (≤ 400 unknowns) is solved by sparse Cholesky. Same smoother
-//! before and after the correction, exact coarsest solve, so the cycle is a symmetric operator; it
-//! is positive definite because two visits turn a coarse cycle with `eig(B_c A_c) = μ ∈ (0, 2)` into
-//! one with `2μ − μ² ∈ (0, 1]`, which the over-correction 1.7 < 2 keeps in range one level up
-//! (`multigrid_is_symmetric_positive_definite`). Every level below is visited twice: a second visit
-//! of a V-cycle built with this over-correction is not safe, its μ can exceed 2 (measured: CG breaks
-//! down on the dam break). Piecewise-constant aggregation with a V-cycle needs more iterations the more
-//! levels there are (17, 22, 28 at 10⁴, 10⁵, 10⁶ unknowns in 2D); the W-cycle's coarse levels cost
-//! little in 2D (a quarter of the unknowns per level, visited twice as often) and keep the count
-//! low (`docs/performance.md`). Every loop is a row-wise gather or sequential, so results do not
+//! residual the first left, `x_c += B_c (r_c − A_c x_c)`; the coarsest level gets one, its solve being
+//! exact), prolongation of the coarse correction scaled by 1.7, one more sweep; the coarsest level
+//! (≤ 400 unknowns) is solved by sparse Cholesky. Same smoother before and after the correction,
+//! exact coarsest solve, so the cycle is a symmetric operator; it is positive definite because two
+//! visits turn a coarse cycle with `eig(B_c A_c) = μ ∈ (0, 2)` into one with `2μ − μ² ∈ (0, 1]`,
+//! which the over-correction 1.7 < 2 keeps in range one level up
+//! (`multigrid_is_symmetric_positive_definite`). So every coarse level but the coarsest gets the
+//! second visit: a second visit of a V-cycle built with this over-correction is not safe, its μ can
+//! exceed 2 (measured: CG breaks down on the dam break). Piecewise-constant aggregation with a
+//! V-cycle needs more iterations the more levels there are (17, 22, 28 at 10⁴, 10⁵, 10⁶ unknowns in
+//! 2D); the W-cycle's coarse levels cost little in 2D (a quarter of the unknowns per level, visited
+//! twice as often) and keep the count low (`docs/performance.md`). Every loop is a row-wise gather or sequential, so results do not
 //! depend on the thread count.
 //!
 //! # References
