@@ -26,11 +26,11 @@ pub struct RunOptions {
 /// What a finished run reports.
 #[derive(Clone, Debug)]
 pub struct RunSummary {
-    /// Wall-clock time of the run [s] (output included).
+    /// Wall-clock time of the run \[s\] (output included).
     pub wall_time: f64,
     /// Steps taken.
     pub steps: u64,
-    /// Simulated time reached [s].
+    /// Simulated time reached \[s\].
     pub time: f64,
     /// Mean CG iterations per step.
     pub mean_iterations: f64,
@@ -42,7 +42,7 @@ pub struct RunSummary {
     pub frames: usize,
     /// The `.pvd` series.
     pub series: PathBuf,
-    /// Peak resident memory of the process [bytes], where the OS reports it.
+    /// Peak resident memory of the process \[bytes\], where the OS reports it.
     pub peak_memory: Option<u64>,
     /// Wall time per stage of the step.
     pub profile: StageProfile,

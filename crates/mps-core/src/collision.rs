@@ -12,7 +12,7 @@ use rayon::prelude::*;
 /// The book's collision model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CollisionModel {
-    /// Collision distance `d_c` [m].
+    /// Collision distance `d_c` \[m\].
     pub distance: f64,
     /// Coefficient of restitution `e`.
     pub restitution: f64,

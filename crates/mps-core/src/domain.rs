@@ -6,9 +6,9 @@ use crate::particles::{ParticleKind, Particles, Vector};
 /// [`ParticleKind::Ghost`] and drops out of every interaction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Domain<const D: usize> {
-    /// Lower corner [m].
+    /// Lower corner \[m\].
     pub min: Vector<D>,
-    /// Upper corner [m].
+    /// Upper corner \[m\].
     pub max: Vector<D>,
 }
 

@@ -57,7 +57,7 @@ pub enum RunError {
     Solve {
         /// Step number (1-based) that failed.
         step: u64,
-        /// Simulated time at the start of that step [s].
+        /// Simulated time at the start of that step \[s\].
         time: f64,
         /// The solver's error.
         source: SolveError,
@@ -67,7 +67,7 @@ pub enum RunError {
     NonFinite {
         /// Step number (1-based).
         step: u64,
-        /// Simulated time at the start of that step [s].
+        /// Simulated time at the start of that step \[s\].
         time: f64,
         /// Particle index (= persistent id).
         particle: usize,

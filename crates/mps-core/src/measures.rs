@@ -26,7 +26,7 @@ pub fn connected_fluid<const D: usize>(particles: &Particles<D>, radius: f64) ->
         .collect()
 }
 
-/// Front position [m] along axis 0 from the wall row at `x_wall` (see the module doc).
+/// Front position \[m\] along axis 0 from the wall row at `x_wall` (see the module doc).
 pub fn front_position<const D: usize>(particles: &Particles<D>, radius: f64, x_wall: f64) -> f64 {
     let counted = connected_fluid(particles, radius);
     (0..particles.len())
@@ -35,7 +35,7 @@ pub fn front_position<const D: usize>(particles: &Particles<D>, radius: f64, x_w
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Column height [m] at the wall at `x_wall` above the floor row at `y_floor` (see the module doc).
+/// Column height \[m\] at the wall at `x_wall` above the floor row at `y_floor` (see the module doc).
 pub fn column_height<const D: usize>(
     particles: &Particles<D>,
     radius: f64,

@@ -47,11 +47,11 @@ impl ParticleKind {
 /// (a particle leaving the domain becomes a [`ParticleKind::Ghost`] in place).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Particles<const D: usize> {
-    /// Centre positions [m].
+    /// Centre positions \[m\].
     pub position: Vec<Vector<D>>,
     /// Velocities [m/s].
     pub velocity: Vec<Vector<D>>,
-    /// Pressure of the last solve, after the negative-pressure clamp [Pa].
+    /// Pressure of the last solve, after the negative-pressure clamp \[Pa\].
     pub pressure: Vec<f64>,
     /// Number density `n*` of the last solve (r_e of the number density).
     pub number_density: Vec<f64>,

@@ -46,9 +46,9 @@ pub struct Simulation<const D: usize> {
     pub domain: Domain<D>,
     /// Time-step control.
     pub time_step: TimeStepping,
-    /// End time [s].
+    /// End time \[s\].
     pub end_time: f64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
     /// Totals so far.
     pub statistics: RunStatistics,

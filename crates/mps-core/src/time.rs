@@ -5,13 +5,13 @@
 pub enum TimeStepping {
     /// The same `Δt` every step (the book: 0.001 s).
     Fixed {
-        /// `Δt` [s].
+        /// `Δt` \[s\].
         dt: f64,
     },
     /// `Δt = min(max_dt, C·l0/u_max, C_ν·l0²/ν)`, with `u_max` the largest fluid speed at the start
     /// of the step.
     Adaptive {
-        /// Upper bound on `Δt` [s].
+        /// Upper bound on `Δt` \[s\].
         max_dt: f64,
         /// Courant number `C`.
         courant: f64,

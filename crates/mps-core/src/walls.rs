@@ -18,7 +18,7 @@ use crate::particles::{ParticleKind, Particles};
 pub struct WallPlane {
     /// Normal axis.
     pub axis: usize,
-    /// Plane coordinate [m].
+    /// Plane coordinate \[m\].
     pub position: f64,
     /// +1 when the fluid side is `x[axis] > position`, −1 otherwise.
     pub sign: f64,

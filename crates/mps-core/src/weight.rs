@@ -75,7 +75,7 @@ pub struct ReferenceValues {
     pub n0_gradient: f64,
     /// `n⁰` for the Laplacian radius.
     pub n0_laplacian: f64,
-    /// `λ = Σ |r_ij|² w_ij / Σ w_ij` for the Laplacian radius [m²].
+    /// `λ = Σ |r_ij|² w_ij / Σ w_ij` for the Laplacian radius \[m²\].
     pub lambda: f64,
 }
 

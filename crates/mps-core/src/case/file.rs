@@ -10,7 +10,7 @@ use serde::Deserialize;
 pub struct CaseFile {
     /// Spatial dimension, 2 or 3.
     pub dimension: usize,
-    /// Particle spacing l0 [m].
+    /// Particle spacing l0 \[m\].
     pub spacing: f64,
     /// Physical constants.
     #[serde(default)]
@@ -141,7 +141,7 @@ pub enum SolverFile {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeFile {
-    /// End time [s].
+    /// End time \[s\].
     pub end: f64,
     /// Step control.
     pub step: TimeStepFile,
@@ -153,12 +153,12 @@ pub struct TimeFile {
 pub enum TimeStepFile {
     /// Fixed Δt.
     Fixed {
-        /// Δt [s].
+        /// Δt \[s\].
         dt: f64,
     },
     /// Adaptive Δt.
     Adaptive {
-        /// Upper bound [s].
+        /// Upper bound \[s\].
         max_dt: f64,
         /// Courant number.
         #[serde(default = "default_courant")]
@@ -203,9 +203,9 @@ pub enum TopFile {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TankFile {
-    /// Inner box lower corner [m].
+    /// Inner box lower corner \[m\].
     pub min: Vec<f64>,
-    /// Inner box upper corner [m].
+    /// Inner box upper corner \[m\].
     pub max: Vec<f64>,
     /// Wall layers.
     #[serde(default = "default_layers")]
@@ -222,7 +222,7 @@ fn default_layers() -> u32 {
     2
 }
 
-/// A box `[min, max]` [m].
+/// A box `[min, max]` \[m\].
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoxFile {

@@ -13,9 +13,9 @@ use crate::particles::{ParticleKind, Particles, Vector};
 /// A tank: walls and dummy walls around an inner box.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tank {
-    /// Inner box lower corner [m].
+    /// Inner box lower corner \[m\].
     pub min: Vec<f64>,
-    /// Inner box upper corner [m] (for an open top, the top of the walls).
+    /// Inner box upper corner \[m\] (for an open top, the top of the walls).
     pub max: Vec<f64>,
     /// Wall layers.
     pub wall_layers: u32,
@@ -25,12 +25,12 @@ pub struct Tank {
     pub closed_top: bool,
 }
 
-/// A block of fluid `(min, max]` [m].
+/// A block of fluid `(min, max]` \[m\].
 #[derive(Clone, Debug, PartialEq)]
 pub struct FluidBlock {
-    /// Lower corner [m].
+    /// Lower corner \[m\].
     pub min: Vec<f64>,
-    /// Upper corner [m].
+    /// Upper corner \[m\].
     pub max: Vec<f64>,
 }
 

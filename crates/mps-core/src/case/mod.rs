@@ -1,4 +1,4 @@
-//! Case files: TOML ([`file`]) → validated [`Case`] → [`crate::DynSimulation`].
+//! Case files: TOML ([`mod@file`]) → validated [`Case`] → [`crate::DynSimulation`].
 //!
 //! Every key, its unit and default: `docs/case-file.md`. Relative paths resolve against the case
 //! file's folder.
@@ -16,14 +16,15 @@ use crate::pressure::Solver;
 use crate::time::TimeStepping;
 use std::path::{Path, PathBuf};
 
-/// A validated case, independent of the dimension until [`Case::simulation`].
+/// A validated case, independent of the dimension until it becomes a [`crate::DynSimulation`] or
+/// a [`crate::Simulation`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
     /// Name (the case file's stem).
     pub name: String,
     /// 2 or 3.
     pub dimension: usize,
-    /// l0 [m].
+    /// l0 \[m\].
     pub spacing: f64,
     /// ρ [kg/m³].
     pub density: f64,
@@ -39,7 +40,7 @@ pub struct Case {
     pub solver: Solver,
     /// Time-step control.
     pub time_step: TimeStepping,
-    /// End time [s].
+    /// End time \[s\].
     pub end_time: f64,
     /// Tanks.
     pub tanks: Vec<Tank>,

@@ -5,10 +5,10 @@ use crate::particles::Vector;
 use crate::weight::WeightFunction;
 use rayon::prelude::*;
 
-/// A weight function with its effective radius `r_e` [m].
+/// A weight function with its effective radius `r_e` \[m\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Kernel {
-    /// Effective radius [m].
+    /// Effective radius \[m\].
     pub radius: f64,
     /// Weight function.
     pub weight: WeightFunction,

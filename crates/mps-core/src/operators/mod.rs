@@ -8,7 +8,7 @@
 //! - divergence `⟨∇·u⟩_i = (d/n⁰) Σ_{j≠i} (u_j − u_i)·r_ij w_ij / |r_ij|²`;
 //! - Laplacian `⟨∇²φ⟩_i = (2d/(λ n⁰)) Σ_{j≠i} (φ_j − φ_i) w_ij`.
 //!
-//! Each function loops over the given [`NeighbourList`] (built for a radius ≥ `r_e`; pairs beyond
+//! Each function loops over the given [`NeighbourList`](crate::neighbours::NeighbourList) (built for a radius ≥ `r_e`; pairs beyond
 //! `r_e` weigh 0), writes only slot `i` of its output (gather-only, so thread-count independent) and
 //! takes an `include(j)` filter where the scheme needs to exclude kinds of neighbours.
 //!

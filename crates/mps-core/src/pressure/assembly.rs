@@ -30,13 +30,13 @@ pub struct PressureCoefficients {
     pub kernel: Kernel,
     /// `n⁰` for the Laplacian radius.
     pub n0_laplacian: f64,
-    /// `λ` [m²].
+    /// `λ` \[m²\].
     pub lambda: f64,
     /// Fluid density `ρ` [kg/m³].
     pub density: f64,
     /// Compressibility `α` [1/Pa].
     pub compressibility: f64,
-    /// Particle spacing l0 [m] (sizes the multigrid aggregates).
+    /// Particle spacing l0 \[m\] (sizes the multigrid aggregates).
     pub spacing: f64,
 }
 

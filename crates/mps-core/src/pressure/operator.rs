@@ -90,8 +90,8 @@ pub(crate) fn sparse_dot<V: Copy + Into<f64>>(columns: &[u32], values: &[V], x: 
 }
 
 /// The matrix as a faer operator whose product runs row-parallel on rayon (faer's own sparse
-/// product is sequential). Each output row is one [`sparse_dot`], so the result does not depend on
-/// the thread count.
+/// product is sequential). Each output row is one sparse dot product (four interleaved partial sums
+/// combined in a fixed order), so the result does not depend on the thread count.
 #[derive(Debug)]
 pub struct RowParallel<'a>(pub SparseRowMatRef<'a, u32, f64>);
 

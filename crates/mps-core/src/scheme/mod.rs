@@ -28,7 +28,7 @@ use crate::pressure::{SolveError, SolveReport};
 /// What one step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepReport {
-    /// The step's `Δt` [s].
+    /// The step's `Δt` \[s\].
     pub dt: f64,
     /// The pressure solve.
     pub solve: SolveReport,

@@ -10,7 +10,7 @@ use crate::weight::ReferenceValues;
 /// Every constant the step needs, resolved from a case (radii in metres).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SchemeParameters<const D: usize> {
-    /// Particle spacing `l0` [m].
+    /// Particle spacing `l0` \[m\].
     pub spacing: f64,
     /// Fluid density `ρ` [kg/m³].
     pub density: f64,
