@@ -153,7 +153,9 @@ fn run_simulation<const D: usize>(
         max_iterations: sim.statistics.max_iterations,
         ghosts: sim.statistics.ghosts,
         frames: writer.frames(),
-        series: writer.series_path(),
+        // Absolute and without `..` (the case's folder joined with a relative output folder).
+        series: std::fs::canonicalize(writer.series_path())
+            .unwrap_or_else(|_| writer.series_path()),
         peak_memory: peak_memory(),
         profile: sim.profile,
     })
