@@ -74,13 +74,20 @@ fn relative_difference(p: &[f64], direct: &[f64]) -> f64 {
     norm(&mut p.iter().zip(direct).map(|(a, b)| a - b)) / norm(&mut direct.iter().copied())
 }
 
-/// The thesis geometry at l0 = 2.5 mm (about 2.4·10⁴ unknowns, so the multigrid has five levels and
-/// its W-cycle visits three of them twice): multigrid-preconditioned CG agrees with sparse Cholesky.
-#[test]
-fn multigrid_cg_matches_cholesky_with_five_levels() {
+/// The thesis geometry at l0 = 2.5 mm, Δt = 0.25 ms (23 552 particles, about 2.1·10⁴ pressure
+/// unknowns: five multigrid levels).
+fn fine_thesis_case() -> Case {
     let mut case = common::shipped_case("dam_break_2d.toml");
     case.spacing = 0.0025;
     case.time_step = mps_core::time::TimeStepping::Fixed { dt: 2.5e-4 };
+    case
+}
+
+/// On [`fine_thesis_case`], where the W-cycle visits three levels twice, multigrid-preconditioned CG
+/// agrees with sparse Cholesky.
+#[test]
+fn multigrid_cg_matches_cholesky_with_five_levels() {
+    let case = fine_thesis_case();
     let mut sim = Simulation::<2>::from_case(&case);
     for _ in 0..5 {
         sim.step().unwrap();
@@ -159,12 +166,10 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
 
 /// The multigrid on a system large enough for its loops to split across threads (2·10⁴ unknowns,
 /// more than one task of rows on the two finest levels) and deep enough for the W-cycle's second
-/// visits: the thesis geometry at l0 = 2.5 mm, 10 steps.
+/// visits: [`fine_thesis_case`], 10 steps.
 #[test]
 fn multigrid_results_are_bitwise_identical_on_one_and_two_threads_at_20k_unknowns() {
-    let mut case = common::shipped_case("dam_break_2d.toml");
-    case.spacing = 0.0025;
-    case.time_step = mps_core::time::TimeStepping::Fixed { dt: 2.5e-4 };
+    let case = fine_thesis_case();
     assert!(
         state_after(&case, 10, 1) == state_after(&case, 10, 2),
         "multigrid differs between 1 and 2 threads"

@@ -477,13 +477,19 @@ mod tests {
         (0..n).map(|i| out[(i, 0)]).collect()
     }
 
+    /// The Poisson test matrix on a `side × side` grid and its hierarchy.
+    fn hierarchy(side: usize) -> (faer::sparse::SparseRowMat<u32, f64>, Multigrid) {
+        let (a, cells) = poisson(side);
+        let mut mg = Multigrid::default();
+        mg.build(a.as_ref(), &cells).unwrap();
+        (a, mg)
+    }
+
     #[test]
     fn multigrid_is_symmetric_positive_definite() {
         // 90 × 90 = 8100 unknowns: levels of 8100, 2025, 529 and 144 unknowns, so the W-cycle
         // visits two levels twice.
-        let (a, cells) = poisson(90);
-        let mut mg = Multigrid::default();
-        mg.build(a.as_ref(), &cells).unwrap();
+        let (a, mg) = hierarchy(90);
         assert_eq!(mg.levels.len(), 4);
         let mg = mg.cycle_for(a.as_ref());
         let n = a.nrows();
@@ -517,9 +523,7 @@ mod tests {
     fn single_level_hierarchy_is_the_double_precision_direct_solve() {
         // 15 × 15 = 225 unknowns ≤ COARSEST: one level, factored from the f64 matrix (its diagonal,
         // 4.001 etc., is not exact in f32, so a factor of the rounded copy would differ by ~1e-7).
-        let (a, cells) = poisson(15);
-        let mut mg = Multigrid::default();
-        mg.build(a.as_ref(), &cells).unwrap();
+        let (a, mg) = hierarchy(15);
         assert_eq!(mg.levels.len(), 1);
         let n = a.nrows();
         let b: Vec<f64> = (0..n).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
@@ -544,9 +548,7 @@ mod tests {
         use faer::matrix_free::conjugate_gradient::{
             conjugate_gradient, conjugate_gradient_scratch, CgParams,
         };
-        let (a, cells) = poisson(120);
-        let mut mg = Multigrid::default();
-        mg.build(a.as_ref(), &cells).unwrap();
+        let (a, mg) = hierarchy(120);
         let mg = mg.cycle_for(a.as_ref());
         let n = a.nrows();
         let b = faer::Mat::<f64>::from_fn(n, 1, |i, _| ((i * 7) % 11) as f64 - 5.0);
