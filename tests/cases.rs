@@ -158,6 +158,15 @@ fn bad_case_files_are_rejected_naming_key_value_and_reason() {
 #[test]
 fn missing_case_file_is_a_usage_error() {
     assert_eq!(cli(&["/nonexistent/case.toml"]), 2);
+    // The CLI prints errors with their chain (`{:#}`): the OS error must appear once.
+    let error = mps_cli::run(
+        Path::new("/nonexistent/case.toml"),
+        &mps_cli::RunOptions::default(),
+    )
+    .unwrap_err();
+    let printed = format!("{error:#}");
+    assert!(printed.contains("/nonexistent/case.toml"), "{printed}");
+    assert_eq!(printed.matches("os error 2").count(), 1, "{printed}");
 }
 
 #[test]
@@ -174,10 +183,10 @@ fn failing_run_exits_with_1_and_keeps_the_frames_it_wrote() {
             ..Default::default()
         },
     )
-    .unwrap_err()
-    .to_string();
+    .unwrap_err();
+    let message = format!("{message:#}");
     assert!(
-        message.contains("step 1") && message.contains("did not reach the tolerance"),
+        message.contains("step 1") && message.matches("did not reach the tolerance").count() == 1,
         "{message}"
     );
     assert_eq!(

@@ -1,4 +1,7 @@
 //! Errors: bad case input ([`CaseError`]) and failures during a run ([`RunError`]).
+//!
+//! Each message is complete on its own (it includes the underlying error, which is therefore not
+//! also exposed as `source()`: a chain printer such as anyhow's `{:#}` would repeat it).
 
 use crate::pressure::SolveError;
 use std::path::PathBuf;
@@ -7,12 +10,12 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
     /// The file could not be read.
-    #[error("cannot read case file {path}: {source}")]
+    #[error("cannot read case file {path}: {cause}")]
     Read {
         /// The file.
         path: PathBuf,
         /// The I/O error.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The TOML is malformed or has an unknown key or a value of the wrong type.
     #[error("{path}: {message}")]
@@ -53,14 +56,14 @@ impl CaseError {
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     /// The pressure solve failed.
-    #[error("step {step} (t = {time:.6} s): pressure solve failed: {source}")]
+    #[error("step {step} (t = {time:.6} s): pressure solve failed: {cause}")]
     Solve {
         /// Step number (1-based) that failed.
         step: u64,
         /// Simulated time at the start of that step \[s\].
         time: f64,
         /// The solver's error.
-        source: SolveError,
+        cause: SolveError,
     },
     /// A particle's state became NaN or infinite.
     #[error("step {step} (t = {time:.6} s): particle {particle} has a non-finite {quantity}")]
@@ -75,11 +78,11 @@ pub enum RunError {
         quantity: &'static str,
     },
     /// Writing output failed.
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}: {cause}")]
     Output {
         /// The file.
         path: PathBuf,
         /// The I/O error.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
 }

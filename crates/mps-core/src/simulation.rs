@@ -151,7 +151,7 @@ impl<const D: usize> Simulation<D> {
             &mut self.workspace,
             &mut self.profile,
         )
-        .map_err(|source| RunError::Solve { step, time, source })?;
+        .map_err(|cause| RunError::Solve { step, time, cause })?;
         self.check_finite(step, time)?;
         self.statistics.steps = step;
         self.statistics.total_iterations += report.solve.iterations as u64;

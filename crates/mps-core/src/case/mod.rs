@@ -59,9 +59,9 @@ pub struct Case {
 impl Case {
     /// Reads and validates a case file.
     pub fn from_path(path: &Path) -> Result<Case, CaseError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
+        let text = std::fs::read_to_string(path).map_err(|cause| CaseError::Read {
             path: path.to_owned(),
-            source,
+            cause,
         })?;
         let name = path
             .file_stem()

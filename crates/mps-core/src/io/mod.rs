@@ -23,9 +23,9 @@ pub struct FrameWriter {
 impl FrameWriter {
     /// Creates the folder (and parents) for a new series.
     pub fn create(folder: &Path, name: &str, fields: &[Field]) -> Result<Self, RunError> {
-        std::fs::create_dir_all(folder).map_err(|source| RunError::Output {
+        std::fs::create_dir_all(folder).map_err(|cause| RunError::Output {
             path: folder.to_owned(),
-            source,
+            cause,
         })?;
         Ok(FrameWriter {
             folder: folder.to_owned(),
@@ -53,17 +53,17 @@ impl FrameWriter {
     ) -> Result<PathBuf, RunError> {
         let file = format!("{}_{:06}.vtu", self.name, self.series.len());
         let path = self.folder.join(&file);
-        write_vtu(&path, particles, &self.fields).map_err(|source| RunError::Output {
+        write_vtu(&path, particles, &self.fields).map_err(|cause| RunError::Output {
             path: path.clone(),
-            source,
+            cause,
         })?;
         self.series.push(time, file);
         let series = self.series_path();
         self.series
             .write(&series)
-            .map_err(|source| RunError::Output {
+            .map_err(|cause| RunError::Output {
                 path: series,
-                source,
+                cause,
             })?;
         Ok(path)
     }
