@@ -156,6 +156,17 @@ fn bad_case_files_are_rejected_naming_key_value_and_reason() {
 }
 
 #[test]
+fn zero_threads_is_a_usage_error() {
+    let dir = scratch_dir("threads");
+    let path = write_case(&dir, GOOD);
+    let out = dir.join("out");
+    let (case, out) = (path.to_str().unwrap(), out.to_str().unwrap());
+    assert_eq!(cli(&["--threads", "0", "--output", out, case]), 2);
+    assert_eq!(cli(&["--threads", "1", "--output", out, case]), 0);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
 fn missing_case_file_is_a_usage_error() {
     assert_eq!(cli(&["/nonexistent/case.toml"]), 2);
     // The CLI prints errors with their chain (`{:#}`): the OS error must appear once.

@@ -42,9 +42,9 @@ struct RunArgs {
     /// Case file (TOML).
     #[arg(required = true)]
     case: Option<PathBuf>,
-    /// Worker threads (default: all cores).
+    /// Worker threads, at least 1 (default: all cores).
     #[arg(long)]
-    threads: Option<usize>,
+    threads: Option<std::num::NonZeroUsize>,
     /// Output folder (overrides the case file's `output.folder`).
     #[arg(long)]
     output: Option<PathBuf>,
@@ -83,7 +83,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
 fn run_command(args: RunArgs) -> (anyhow::Result<()>, bool) {
     let case = args.case.expect("clap requires the case");
     let options = RunOptions {
-        threads: args.threads,
+        threads: args.threads.map(std::num::NonZeroUsize::get),
         output: args.output,
         max_steps: args.max_steps,
         progress: true,
