@@ -148,6 +148,16 @@ fn bad_case_files_are_rejected_naming_key_value_and_reason() {
     );
     let kind = error_of(&GOOD.replace("kind = \"fixed\"", "kind = \"variable\""));
     assert!(kind.contains("variable"), "{kind}");
+    let over_walls = error_of(&GOOD.replace(
+        "min = [0.0, 0.0]\nmax = [0.1, 0.2]",
+        "min = [-0.05, 0.0]\nmax = [0.1, 0.2]",
+    ));
+    assert!(
+        over_walls.contains("geometry.fluid[0]")
+            && over_walls.contains("-0.05")
+            && over_walls.contains("geometry.tank[0]"),
+        "{over_walls}"
+    );
     let negative = error_of(&GOOD.replace("dt = 0.001", "dt = -0.001"));
     assert!(
         negative.contains("time.step.dt") && negative.contains("-0.001"),

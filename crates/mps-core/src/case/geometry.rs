@@ -91,12 +91,17 @@ impl Tank {
     }
 }
 
-fn classify<const D: usize>(
-    x: &Vector<D>,
-    spacing: f64,
-    tanks: &[Tank],
-    fluid: &[FluidBlock],
-) -> Option<ParticleKind> {
+impl FluidBlock {
+    fn region<const D: usize>(&self) -> Region<D> {
+        Region {
+            lower: std::array::from_fn(|d| self.min[d]),
+            upper: std::array::from_fn(|d| self.max[d]),
+        }
+    }
+}
+
+/// The kind the tanks give the lattice point `x` (`None`: empty).
+fn tank_kind<const D: usize>(x: &Vector<D>, spacing: f64, tanks: &[Tank]) -> Option<ParticleKind> {
     let eps = 0.01 * spacing;
     let mut kind = None;
     for tank in tanks {
@@ -122,16 +127,84 @@ fn classify<const D: usize>(
             kind = None;
         }
     }
-    for block in fluid {
-        let region = Region {
-            lower: std::array::from_fn(|d| block.min[d]),
-            upper: std::array::from_fn(|d| block.max[d]),
-        };
-        if region.contains(x, eps) {
-            kind = Some(ParticleKind::Fluid);
-        }
-    }
     kind
+}
+
+fn classify<const D: usize>(
+    x: &Vector<D>,
+    spacing: f64,
+    tanks: &[Tank],
+    fluid: &[FluidBlock],
+) -> Option<ParticleKind> {
+    let eps = 0.01 * spacing;
+    if fluid.iter().any(|b| b.region::<D>().contains(x, eps)) {
+        Some(ParticleKind::Fluid)
+    } else {
+        tank_kind(x, spacing, tanks)
+    }
+}
+
+/// A fluid block that takes lattice points of a tank's wall or dummy layers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FluidOverWall {
+    /// Index of the fluid block.
+    pub block: usize,
+    /// Index of a tank whose layers hold the point.
+    pub tank: usize,
+    /// The first such point \[m\].
+    pub point: Vec<f64>,
+}
+
+/// The first fluid block (in order) that covers a lattice point the tanks make wall or dummy wall:
+/// the fluid would replace those wall particles, which is never meant (a fluid box drawn over
+/// the walls). Only the blocks' own lattice points are visited.
+pub fn fluid_over_walls<const D: usize>(
+    spacing: f64,
+    tanks: &[Tank],
+    fluid: &[FluidBlock],
+) -> Option<FluidOverWall> {
+    let eps = 0.01 * spacing;
+    fluid.iter().enumerate().find_map(|(block, b)| {
+        let region = b.region::<D>();
+        let lo: [i64; D] = std::array::from_fn(|d| (b.min[d] / spacing).floor() as i64);
+        let hi: [i64; D] = std::array::from_fn(|d| (b.max[d] / spacing).ceil() as i64 + 1);
+        lattice_points(lo, hi, spacing).find_map(|x| {
+            let wall = region.contains(&x, eps) && tank_kind(&x, spacing, tanks).is_some();
+            wall.then(|| FluidOverWall {
+                block,
+                tank: tanks
+                    .iter()
+                    .position(|t| tank_kind(&x, spacing, std::slice::from_ref(t)).is_some())
+                    .unwrap_or(0),
+                point: x.iter().copied().collect(),
+            })
+        })
+    })
+}
+
+/// The lattice points `l0·index` for `lo ≤ index ≤ hi` per axis, axis 0 outermost (the book's
+/// loop order).
+fn lattice_points<const D: usize>(
+    lo: [i64; D],
+    hi: [i64; D],
+    spacing: f64,
+) -> impl Iterator<Item = Vector<D>> {
+    let mut index = Some(lo).filter(|_| (0..D).all(|d| lo[d] <= hi[d]));
+    std::iter::from_fn(move || {
+        let current = index?;
+        // Odometer with the last axis fastest.
+        let mut next = current;
+        index = (0..D).rev().find_map(|d| {
+            if next[d] < hi[d] {
+                next[d] += 1;
+                Some(next)
+            } else {
+                next[d] = lo[d];
+                None
+            }
+        });
+        Some(Vector::<D>::from_fn(|d, _| spacing * current[d] as f64))
+    })
 }
 
 /// Generates the particles of `tanks` and `fluid` (corners must have `D` components).
@@ -158,32 +231,14 @@ pub fn generate<const D: usize>(
     for b in fluid {
         extend(&b.min, &b.max, 0.0);
     }
-    let mut position = Vec::new();
-    let mut kind = Vec::new();
-    if lo[0] > hi[0] {
-        return Particles::new(position, kind);
-    }
-    let mut index = lo;
-    loop {
-        let x = Vector::<D>::from_fn(|d, _| spacing * index[d] as f64);
+    let (mut position, mut kind) = (Vec::new(), Vec::new());
+    for x in lattice_points(lo, hi, spacing) {
         if let Some(k) = classify(&x, spacing, tanks, fluid) {
             position.push(x);
             kind.push(k);
         }
-        // Odometer with the last axis fastest (axis 0 outermost, as the book's loops).
-        let mut d = D;
-        loop {
-            if d == 0 {
-                return Particles::new(position, kind);
-            }
-            d -= 1;
-            if index[d] < hi[d] {
-                index[d] += 1;
-                break;
-            }
-            index[d] = lo[d];
-        }
     }
+    Particles::new(position, kind)
 }
 
 #[cfg(test)]
@@ -231,6 +286,28 @@ mod tests {
         // The book's first particle is the dummy at (−3 l0, −3 l0).
         assert_eq!(p.kind[0], ParticleKind::DummyWall);
         assert!((p.position[0] - Vector::<2>::new(-0.075, -0.075)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn fluid_over_walls_finds_blocks_that_take_wall_points() {
+        let l0 = 0.025;
+        let block = |min: [f64; 2], max: [f64; 2]| FluidBlock {
+            min: min.to_vec(),
+            max: max.to_vec(),
+        };
+        let tank = [book_tank(0.6)];
+        let inside = block([0.0, 0.0], [0.25, 0.5]);
+        // A drop above the open top and a column filling the inner box up to the side walls.
+        let above = block([0.4, 0.7], [0.6, 0.9]);
+        let full = block([0.0, 0.0], [1.0, 0.3]);
+        assert_eq!(
+            fluid_over_walls::<2>(l0, &tank, &[inside.clone(), above, full]),
+            None
+        );
+        let into_floor = block([0.3, -0.05], [0.4, 0.1]);
+        let found = fluid_over_walls::<2>(l0, &tank, &[inside, into_floor]).unwrap();
+        assert_eq!((found.block, found.tank), (1, 0));
+        assert!((found.point[0] - 0.325).abs() < 1e-12 && (found.point[1] + 0.025).abs() < 1e-12);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Validation of a [`CaseFile`] into a [`Case`], with the presets' defaults.
 
 use super::file::*;
-use super::geometry::{FluidBlock, Tank};
+use super::geometry::{self, FluidBlock, FluidOverWall, Tank};
 use super::Case;
 use crate::error::CaseError;
 use crate::pressure::{Preconditioner, Solver, SourceTerm};
@@ -295,6 +295,23 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             "geometry.fluid",
             "[]",
             "at least one fluid block is needed",
+        ));
+    }
+    let over_walls = if dimension == 2 {
+        geometry::fluid_over_walls::<2>(spacing, &tanks, &fluid)
+    } else {
+        geometry::fluid_over_walls::<3>(spacing, &tanks, &fluid)
+    };
+    if let Some(FluidOverWall { block, tank, point }) = over_walls {
+        let b = &fluid[block];
+        return Err(CaseError::invalid(
+            format!("geometry.fluid[{block}]"),
+            format_args!("{{ min = {:?}, max = {:?} }}", b.min, b.max),
+            format!(
+                "covers the lattice point {point:?} of the wall or dummy layers of \
+                 geometry.tank[{tank}] (fluid there would replace wall particles); keep fluid \
+                 inside a tank's inner box"
+            ),
         ));
     }
     let domain = file
