@@ -158,6 +158,13 @@ fn bad_case_files_are_rejected_naming_key_value_and_reason() {
             && over_walls.contains("geometry.tank[0]"),
         "{over_walls}"
     );
+    let small_domain = error_of(&format!(
+        "{GOOD}[domain]\nmin = [0.0, 0.0]\nmax = [0.5, 0.15]\n"
+    ));
+    assert!(
+        small_domain.contains("domain") && small_domain.contains("geometry.fluid[0]"),
+        "{small_domain}"
+    );
     let negative = error_of(&GOOD.replace("dt = 0.001", "dt = -0.001"));
     assert!(
         negative.contains("time.step.dt") && negative.contains("-0.001"),

@@ -318,6 +318,23 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         .domain
         .map(|b| corners("domain", b.min, b.max, dimension))
         .transpose()?;
+    if let Some((min, max)) = &domain {
+        let eps = 0.01 * spacing;
+        let outside = |b: &FluidBlock| {
+            (0..dimension).any(|d| b.min[d] < min[d] - eps || b.max[d] > max[d] + eps)
+        };
+        if let Some(k) = fluid.iter().position(outside) {
+            return Err(CaseError::invalid(
+                "domain",
+                format_args!("{{ min = {min:?}, max = {max:?} }}"),
+                format!(
+                    "does not contain geometry.fluid[{k}] = {{ min = {:?}, max = {:?} }} (its \
+                     particles would start as ghosts)",
+                    fluid[k].min, fluid[k].max
+                ),
+            ));
+        }
+    }
     let end_time = positive("time.end", file.time.end)?;
     let output_interval = file.output.interval.unwrap_or(20);
     if output_interval == 0 {
