@@ -132,6 +132,21 @@ fn error_of(text: &str) -> String {
 #[test]
 fn bad_case_files_are_rejected_naming_key_value_and_reason() {
     assert!(Case::from_toml(GOOD, "good", Path::new(".")).is_ok());
+    let variational = format!("{GOOD}[scheme]\npressure_gradient = \"variational\"\n");
+    assert_eq!(
+        Case::from_toml(&variational, "good", Path::new("."))
+            .unwrap()
+            .scheme
+            .pressure_gradient,
+        mps_core::pressure::PressureGradient::Variational
+    );
+    let gradient = error_of(&format!(
+        "{GOOD}[scheme]\npressure_gradient = \"symmetric\"\n"
+    ));
+    assert!(
+        gradient.contains("symmetric") && gradient.contains("variational"),
+        "{gradient}"
+    );
     let unknown = error_of(&GOOD.replace("spacing = 0.025", "spacing = 0.025\nspaceing = 1"));
     assert!(unknown.contains("spaceing"), "{unknown}");
     let range = error_of(&format!("{GOOD}[scheme]\nsurface_threshold = 1.5\n"));

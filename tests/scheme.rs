@@ -4,7 +4,7 @@ mod common;
 
 use mps_core::case::Case;
 use mps_core::measures::max_fluid_speed;
-use mps_core::pressure::{Preconditioner, Solver, SolverWorkspace};
+use mps_core::pressure::{Preconditioner, PressureGradient, Solver, SolverWorkspace};
 use mps_core::{ParticleKind, Simulation};
 
 fn book_case() -> Case {
@@ -162,6 +162,15 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
             "{solver:?} differs between 1 and 2 threads"
         );
     }
+    let mut case = book_case();
+    case.scheme = mps_core::case::SchemeOptions {
+        pressure_gradient: PressureGradient::Variational,
+        ..mps_core::case::SchemeOptions::DEFAULT
+    };
+    assert!(
+        state_after(&case, 60, 1) == state_after(&case, 60, 2),
+        "the variational gradient differs between 1 and 2 threads"
+    );
 }
 
 /// The multigrid on a system large enough for its loops to split across threads (2·10⁴ unknowns,
@@ -177,8 +186,7 @@ fn multigrid_results_are_bitwise_identical_on_one_and_two_threads_at_20k_unknown
 }
 
 /// Runs a hydrostatic case; returns (mean bottom-row pressure over t ≥ settle, ρ g h, max speed, H).
-fn hydrostatic<const D: usize>(name: &str, settle: f64) -> (f64, f64, f64, f64) {
-    let case = common::shipped_case(name);
+fn hydrostatic<const D: usize>(case: Case, settle: f64) -> (f64, f64, f64, f64) {
     let l0 = case.spacing;
     let mut sim = Simulation::<D>::from_case(&case);
     let fluid_y = |sim: &Simulation<D>| -> Vec<f64> {
@@ -248,12 +256,35 @@ fn assert_hydrostatic_pressure(dimension: usize, result: (f64, f64, f64, f64)) {
 
 #[test]
 fn hydrostatic_pressure_matches_rho_g_h_2d() {
-    assert_hydrostatic_pressure(2, hydrostatic::<2>("hydrostatic_2d.toml", 0.5));
+    assert_hydrostatic_pressure(
+        2,
+        hydrostatic::<2>(common::shipped_case("hydrostatic_2d.toml"), 0.5),
+    );
 }
 
 #[test]
 fn hydrostatic_pressure_matches_rho_g_h_3d() {
-    assert_hydrostatic_pressure(3, hydrostatic::<3>("hydrostatic_3d.toml", 0.4));
+    assert_hydrostatic_pressure(
+        3,
+        hydrostatic::<3>(common::shipped_case("hydrostatic_3d.toml"), 0.4),
+    );
+}
+
+/// The variational pressure gradient (an option, `docs/case-file.md`) has no background repulsion:
+/// still water settles instead of boiling (maximum speed over 1.0–1.5 s 0.053 m/s; the book's
+/// gradient 0.3–0.4 m/s and rising). The bound 0.1 m/s leaves room for round-off: perturbed tanks
+/// and time steps gave 0.04–0.09 m/s over 1–2 s (docs/validation.md §5).
+#[test]
+fn variational_gradient_lets_still_water_settle_2d() {
+    let mut case = common::shipped_case("hydrostatic_2d.toml");
+    case.scheme.pressure_gradient = PressureGradient::Variational;
+    let (error, max_speed, _) = report_hydrostatic(2, hydrostatic::<2>(case, 1.0));
+    assert!(
+        error.abs() <= 0.05,
+        "bottom-row pressure off by {:.2} %",
+        100.0 * error
+    );
+    assert!(max_speed < 0.1, "max speed {max_speed} m/s after 1 s");
 }
 
 /// Known failure, kept visible: in still water the standard scheme's particle motion grows
@@ -261,17 +292,24 @@ fn hydrostatic_pressure_matches_rho_g_h_3d() {
 /// injected; max speed ≈ 0.4 m/s in 2D and 3D against the limit 0.05·sqrt(g·H) ≈ 0.07 m/s): the
 /// minimum-pressure gradient's background repulsion makes the square lattice's alternate-row shear
 /// mode unstable, and the disordered state it reaches keeps moving at about sqrt(2 g l0). None of
-/// the options tried removes it; see docs/validation.md §5.
+/// the options tried removes it from the default scheme; the variational gradient option lets it
+/// settle (test above) but not robustly within the limit; see docs/validation.md §5.
 #[test]
 #[ignore = "known failure of the standard scheme in still water (issue 2 stays open): run with --ignored"]
 fn still_water_stays_still_2d() {
-    let (_, max_speed, limit) = report_hydrostatic(2, hydrostatic::<2>("hydrostatic_2d.toml", 0.5));
+    let (_, max_speed, limit) = report_hydrostatic(
+        2,
+        hydrostatic::<2>(common::shipped_case("hydrostatic_2d.toml"), 0.5),
+    );
     assert!(max_speed < limit, "max speed {max_speed} m/s");
 }
 
 #[test]
 #[ignore = "known failure of the standard scheme in still water (issue 2 stays open): run with --ignored"]
 fn still_water_stays_still_3d() {
-    let (_, max_speed, limit) = report_hydrostatic(3, hydrostatic::<3>("hydrostatic_3d.toml", 0.4));
+    let (_, max_speed, limit) = report_hydrostatic(
+        3,
+        hydrostatic::<3>(common::shipped_case("hydrostatic_3d.toml"), 0.4),
+    );
     assert!(max_speed < limit, "max speed {max_speed} m/s");
 }

@@ -220,6 +220,11 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         "  surface threshold {}, compressibility {:e} 1/Pa, source {:?}",
         p.surface_threshold, p.compressibility, p.source
     );
+    let _ = writeln!(
+        t,
+        "  pressure gradient {:?} (variational K = {:.10})",
+        p.pressure_gradient, r.variational
+    );
     let _ = writeln!(t, "  solver {:?}", p.solver);
     let _ = writeln!(t, "  time step {:?}, end {} s", sim.time_step, sim.end_time);
     let _ = writeln!(

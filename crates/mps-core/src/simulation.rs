@@ -92,6 +92,7 @@ impl<const D: usize> Simulation<D> {
             surface_threshold: s.surface_threshold,
             compressibility: s.compressibility,
             source: s.source,
+            pressure_gradient: s.pressure_gradient,
             solver: case.solver,
             walls: if s.wall_reflection {
                 crate::walls::wall_planes(&case.tanks, l0, s.collision_distance * l0)

@@ -47,6 +47,25 @@ impl WeightFunction {
     }
 }
 
+impl WeightFunction {
+    /// `dw/dr` at distance `r` for the effective radius `re`: `−r_e/r²` below `re` (0 below `r_min`
+    /// for [`WeightFunction::Bounded`], where the weight is constant), 0 from `re` on. Computed, then
+    /// selected, as [`WeightFunction::eval`].
+    #[inline]
+    pub fn derivative(self, r: f64, re: f64) -> f64 {
+        let slope = -re / (r * r);
+        let flat = match self {
+            WeightFunction::Standard => false,
+            WeightFunction::Bounded { min_distance } => r < min_distance,
+        };
+        if r >= re || flat {
+            0.0
+        } else {
+            slope
+        }
+    }
+}
+
 /// How the case file names a weight function; the distance is a multiple of the spacing.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -83,6 +102,9 @@ pub struct ReferenceValues {
     pub n0_laplacian: f64,
     /// `λ = Σ |r_ij|² w_ij / Σ w_ij` for the Laplacian radius \[m²\].
     pub lambda: f64,
+    /// `K = −(1/d) Σ_j w′(|r_j|) |r_j|` for the number-density radius, the normalisation of the
+    /// variational pressure gradient ([`crate::pressure::variational_pressure_acceleration`]).
+    pub variational: f64,
 }
 
 impl ReferenceValues {
@@ -101,6 +123,7 @@ impl ReferenceValues {
         const { assert!(D == 2 || D == 3) };
         let z_range = if D == 2 { 0..1 } else { -4..5 };
         let (mut n_density, mut n_gradient, mut n_laplacian, mut lambda) = (0.0, 0.0, 0.0, 0.0);
+        let mut moment = 0.0;
         for ix in -4i32..5 {
             for iy in -4i32..5 {
                 for iz in z_range.clone() {
@@ -114,6 +137,7 @@ impl ReferenceValues {
                     n_gradient += weight.eval(distance, re_gradient);
                     n_laplacian += weight.eval(distance, re_laplacian);
                     lambda += distance2 * weight.eval(distance, re_laplacian);
+                    moment -= weight.derivative(distance, re_density) * distance;
                 }
             }
         }
@@ -122,6 +146,7 @@ impl ReferenceValues {
             n0_gradient: n_gradient,
             n0_laplacian: n_laplacian,
             lambda: lambda / n_laplacian,
+            variational: moment / D as f64,
         }
     }
 }
@@ -148,6 +173,8 @@ mod tests {
         assert_close(r.n0_gradient, 6.5396969620);
         assert_close(r.n0_laplacian, 18.9764166318);
         assert_close(r.lambda / (l0 * l0), 2.4484722940);
+        // (1/2) Σ 2.1/|r|: 4 neighbours at 1, 4 at √2, 4 at 2 (in l0).
+        assert_close(r.variational, 0.5 * 4.0 * 2.1 * (1.0 + 0.5f64.sqrt() + 0.5));
     }
 
     #[test]
@@ -163,6 +190,33 @@ mod tests {
         assert_close(r.n0_density, 14.4185754083);
         assert_close(r.n0_laplacian, 54.3212093818);
         assert_close(r.lambda / (l0 * l0), 3.2434216760);
+        // (1/3) Σ 2.1/|r|: 6 at 1, 12 at √2, 8 at √3, 6 at 2 (in l0).
+        let sum = 6.0 + 12.0 / 2f64.sqrt() + 8.0 / 3f64.sqrt() + 6.0 / 2.0;
+        assert_close(r.variational, 2.1 * sum / 3.0);
+    }
+
+    #[test]
+    fn derivative_is_the_slope_of_the_weight() {
+        let re = 2.1;
+        for w in [
+            WeightFunction::Standard,
+            WeightFunction::Bounded { min_distance: 0.5 },
+        ] {
+            for k in 6..209 {
+                let r = f64::from(k) / 100.0 + 0.003;
+                let h = 1e-6;
+                let slope = (w.eval(r + h, re) - w.eval(r - h, re)) / (2.0 * h);
+                assert!(
+                    (w.derivative(r, re) - slope).abs() < 1e-6 * (1.0 + slope.abs()),
+                    "{w:?} r = {r}"
+                );
+            }
+            assert_eq!(w.derivative(re, re), 0.0);
+        }
+        assert_eq!(
+            WeightFunction::Bounded { min_distance: 0.5 }.derivative(0.4, re),
+            0.0
+        );
     }
 
     #[test]

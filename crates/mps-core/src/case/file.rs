@@ -77,6 +77,8 @@ pub struct SchemeFile {
     pub source: Option<crate::pressure::SourceTerm>,
     /// Reflect fluid at the tanks' wall planes.
     pub wall_reflection: Option<bool>,
+    /// Pressure gradient of the correction stage.
+    pub pressure_gradient: Option<crate::pressure::PressureGradient>,
 }
 
 /// `[scheme.radius]` in multiples of l0.

@@ -4,7 +4,7 @@ use super::file::*;
 use super::geometry::{self, FluidBlock, FluidOverWall, Tank};
 use super::Case;
 use crate::error::CaseError;
-use crate::pressure::{Preconditioner, Solver, SourceTerm};
+use crate::pressure::{Preconditioner, PressureGradient, Solver, SourceTerm};
 use crate::time::TimeStepping;
 use crate::weight::WeightSpec;
 use std::path::Path;
@@ -32,6 +32,8 @@ pub struct SchemeOptions {
     pub source: SourceTerm,
     /// Reflect fluid at the tanks' wall planes ([`crate::walls`]).
     pub wall_reflection: bool,
+    /// Pressure gradient of the correction stage.
+    pub pressure_gradient: PressureGradient,
 }
 
 impl SchemeOptions {
@@ -47,6 +49,7 @@ impl SchemeOptions {
         compressibility: 0.45e-9,
         source: SourceTerm::NumberDensity { relaxation: 0.2 },
         wall_reflection: false,
+        pressure_gradient: PressureGradient::MinimumPressure,
     };
 
     /// The default scheme: the book's constants plus the named stabilisation: the weight bounded
@@ -175,6 +178,9 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
     }
     if let Some(reflection) = file.wall_reflection {
         s.wall_reflection = reflection;
+    }
+    if let Some(gradient) = file.pressure_gradient {
+        s.pressure_gradient = gradient;
     }
     if let Some(source) = file.source {
         let (SourceTerm::NumberDensity { relaxation } | SourceTerm::Mixed { relaxation }) = source;

@@ -22,4 +22,4 @@ pub use kernels::{
 };
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

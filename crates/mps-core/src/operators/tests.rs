@@ -9,7 +9,7 @@ const L0: f64 = 0.1;
 
 /// A (2·half+1)^D lattice of spacing L0 with its neighbour list at 3.1 l0 and the indices of the
 /// particles whose 3.1 l0 neighbourhood is complete.
-fn lattice<const D: usize>(half: i32) -> (Vec<Vector<D>>, NeighbourList, Vec<usize>) {
+pub(crate) fn lattice<const D: usize>(half: i32) -> (Vec<Vector<D>>, NeighbourList, Vec<usize>) {
     let side = (2 * half + 1) as usize;
     let count = side.pow(D as u32);
     let positions: Vec<Vector<D>> = (0..count)

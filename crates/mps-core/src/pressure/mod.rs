@@ -1,5 +1,6 @@
 //! The pressure stage: Poisson equation assembly ([`assembly`]), its solution ([`solve`]), the
-//! negative-pressure clamp and the minimum-pressure gradient ([`gradient`]).
+//! negative-pressure clamp, the book's minimum-pressure gradient ([`gradient`]) and the variational
+//! gradient ([`variational`]).
 
 pub mod assembly;
 pub mod gradient;
@@ -8,6 +9,7 @@ pub mod multigrid;
 pub mod operator;
 pub mod solve;
 pub mod source;
+pub mod variational;
 
 pub use assembly::{PressureCoefficients, PressureSystem};
 pub use gradient::{minimum_pressure, pressure_acceleration};
@@ -15,6 +17,7 @@ pub use incomplete_cholesky::IncompleteCholesky;
 pub use multigrid::Multigrid;
 pub use solve::{Preconditioner, SolveError, SolveReport, Solver, SolverWorkspace};
 pub use source::SourceTerm;
+pub use variational::{variational_pressure_acceleration, PressureGradient};
 
 /// The book's clamp `p_i = max(p_i, 0)`.
 pub fn clamp_negative(pressure: &mut [f64]) {

@@ -3,7 +3,7 @@
 use crate::collision::CollisionModel;
 use crate::operators::Kernel;
 use crate::particles::Vector;
-use crate::pressure::{PressureCoefficients, Solver, SourceTerm};
+use crate::pressure::{PressureCoefficients, PressureGradient, Solver, SourceTerm};
 use crate::walls::WallPlane;
 use crate::weight::ReferenceValues;
 
@@ -34,6 +34,8 @@ pub struct SchemeParameters<const D: usize> {
     pub compressibility: f64,
     /// Source term of the pressure equation.
     pub source: SourceTerm,
+    /// Pressure gradient of the correction stage.
+    pub pressure_gradient: PressureGradient,
     /// Pressure solver.
     pub solver: Solver,
     /// Reflecting wall planes (empty without wall reflection).

@@ -5,7 +5,7 @@ use crate::collision;
 use crate::free_surface::{classify, connect_to_surface, PressureRole};
 use crate::operators;
 use crate::particles::{ParticleKind, Particles, Vector};
-use crate::pressure::{self, SolveError, SolveReport};
+use crate::pressure::{self, PressureGradient, SolveError, SolveReport};
 use rayon::prelude::*;
 
 /// The skin of the neighbour list. The list stays valid while every particle has moved at most half
@@ -199,12 +199,26 @@ pub(super) fn solve_pressure<const D: usize>(
     Ok(report)
 }
 
-/// `−∇p/ρ` on fluid particles with the minimum-pressure gradient.
+/// `−∇p/ρ` on fluid particles with the minimum-pressure or the variational gradient.
 pub(super) fn pressure_acceleration<const D: usize>(
     p: &SchemeParameters<D>,
     s: &Particles<D>,
     w: &mut Workspace<D>,
 ) {
+    if p.pressure_gradient == PressureGradient::Variational {
+        w.acceleration.resize(s.len(), Vector::zeros());
+        pressure::variational_pressure_acceleration(
+            &s.position,
+            &s.kind,
+            &w.neighbours.short,
+            p.number_density,
+            p.reference.variational,
+            p.density,
+            &s.pressure,
+            &mut w.acceleration,
+        );
+        return;
+    }
     w.minimum_pressure.resize(s.len(), 0.0);
     pressure::minimum_pressure(
         &s.position,

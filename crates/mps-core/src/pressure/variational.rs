@@ -1,0 +1,173 @@
+//! The variational pressure gradient, a scheme option (`[scheme] pressure_gradient =
+//! "variational"`, off in both presets): the pressure force as the transpose of the number
+//! density's Jacobian.
+//!
+//! Read the pressure as the Lagrange multiplier of the constraints `n_i = n⁰`. The force the
+//! constraints exert on particle `k` is `−Σ_i p_i ∂n_i/∂r_k`; with `n_i = Σ_j w(|r_j − r_i|)` this
+//! is a sum of equal and opposite pair forces,
+//!
+//! `a_k = (1/(ρ K)) Σ_j (p_k + p_j) w′(r_kj) e_kj`,  `e_kj = (r_j − r_k)/r_kj`,
+//!
+//! over every neighbour `j` in `n_k` (dummy walls enter with `p_j = 0`: they carry no pressure, but
+//! they are in `n_k`), with the number-density kernel and `K = −(1/d) Σ_j w′(r_j) r_j` over the
+//! lattice ([`crate::weight::ReferenceValues::variational`]), which makes the gradient of a linear
+//! pressure field exact on the lattice. Since `w′ < 0`, positive pressures push pairs apart, as the
+//! book's minimum-pressure gradient does; unlike it, the pair forces are antisymmetric (linear
+//! momentum is conserved) and have no background: the book's form pushes every pair apart with
+//! `p_i − p̂_i` (about `2ρ g l0` in still water) whatever the arrangement, which makes a resting
+//! square lattice unstable and keeps still water boiling (`docs/validation.md` §5). With the bounded
+//! weight `w′ = 0` below `r_min`: pairs that close are left to the collision model.
+//!
+//! The idea is that of the Hamiltonian MPS method of Suzuki, Koshizuka & Oka (2007), *Comput.
+//! Methods Appl. Mech. Engrg.* 196, 2876–2894 (pressure forces derived from the number-density
+//! constraint); here only the force is taken from it, the pressure still comes from the book's
+//! Poisson equation.
+
+use crate::neighbours::NeighbourList;
+use crate::operators::Kernel;
+use crate::particles::{ParticleKind, Vector};
+use rayon::prelude::*;
+
+/// Which pressure gradient accelerates the fluid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureGradient {
+    /// The book's minimum-pressure gradient ([`super::pressure_acceleration`]).
+    #[default]
+    MinimumPressure,
+    /// The variational gradient of this module ([`variational_pressure_acceleration`]).
+    Variational,
+}
+
+/// `−∇p/ρ` of fluid particles in the variational form (zero for other kinds). `kernel` is the
+/// number-density kernel; `k` is [`crate::weight::ReferenceValues::variational`]; `neighbours` must
+/// cover the kernel's radius.
+#[allow(clippy::too_many_arguments)]
+pub fn variational_pressure_acceleration<const D: usize>(
+    position: &[Vector<D>],
+    kind: &[ParticleKind],
+    neighbours: &NeighbourList,
+    kernel: Kernel,
+    k: f64,
+    density: f64,
+    pressure: &[f64],
+    out: &mut [Vector<D>],
+) {
+    let scale = 1.0 / (density * k);
+    out.par_iter_mut().enumerate().for_each(|(i, a)| {
+        *a = Vector::zeros();
+        if kind[i] != ParticleKind::Fluid {
+            return;
+        }
+        for &j in neighbours.of(i) {
+            let j = j as usize;
+            let r_ij = position[j] - position[i];
+            let distance = r_ij.norm_squared().sqrt();
+            let p_j = if kind[j].has_pressure() {
+                pressure[j]
+            } else {
+                0.0
+            };
+            let f =
+                (pressure[i] + p_j) * kernel.weight.derivative(distance, kernel.radius) / distance;
+            *a += r_ij * f;
+        }
+        *a *= scale;
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::operators::tests::lattice;
+    use crate::weight::{ReferenceValues, WeightFunction};
+
+    fn kernel(l0: f64) -> Kernel {
+        Kernel {
+            radius: 2.1 * l0,
+            weight: WeightFunction::Bounded {
+                min_distance: 0.5 * l0,
+            },
+        }
+    }
+
+    fn accelerations<const D: usize>(
+        position: &[Vector<D>],
+        kind: &[ParticleKind],
+        neighbours: &NeighbourList,
+        l0: f64,
+        pressure: &[f64],
+    ) -> Vec<Vector<D>> {
+        let k = ReferenceValues::lattice::<D>(l0, kernel(l0).weight, 2.1 * l0, 2.1 * l0, 3.1 * l0)
+            .variational;
+        let mut out = vec![Vector::zeros(); position.len()];
+        variational_pressure_acceleration(
+            position,
+            kind,
+            neighbours,
+            kernel(l0),
+            k,
+            1000.0,
+            pressure,
+            &mut out,
+        );
+        out
+    }
+
+    fn exact_for_a_linear_field_on_the_lattice<const D: usize>() {
+        let (position, neighbours, interior) = lattice::<D>(6);
+        let l0 = (position[1] - position[0]).norm();
+        let slope = Vector::<D>::from_fn(|d, _| 300.0 + 100.0 * d as f64);
+        let pressure: Vec<f64> = position.iter().map(|x| 5000.0 + slope.dot(x)).collect();
+        let kind = vec![ParticleKind::Fluid; position.len()];
+        let a = accelerations(&position, &kind, &neighbours, l0, &pressure);
+        for &i in &interior {
+            assert!((a[i] + slope / 1000.0).norm() < 1e-9, "a = {:?}", a[i]);
+        }
+    }
+
+    #[test]
+    fn variational_gradient_is_exact_for_a_linear_field_on_the_lattice_2d() {
+        exact_for_a_linear_field_on_the_lattice::<2>();
+    }
+
+    #[test]
+    fn variational_gradient_is_exact_for_a_linear_field_on_the_lattice_3d() {
+        exact_for_a_linear_field_on_the_lattice::<3>();
+    }
+
+    /// Pair forces are equal and opposite: the total pressure force on a cloud of fluid particles
+    /// vanishes, whatever the positions and pressures (the book's gradient does not have this).
+    #[test]
+    fn variational_pair_forces_conserve_momentum() {
+        let (mut position, _, _) = lattice::<2>(5);
+        let l0 = (position[1] - position[0]).norm();
+        let mut state = 12345u64;
+        let mut random = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for x in &mut position {
+            *x += Vector::<2>::new(random(), random()) * 0.6 * l0;
+        }
+        let pressure: Vec<f64> = position.iter().map(|_| 1000.0 * (random() + 0.5)).collect();
+        let kind = vec![ParticleKind::Fluid; position.len()];
+        let mut neighbours = NeighbourList::default();
+        crate::neighbours::CellGrid::new().search(
+            &position,
+            &vec![true; position.len()],
+            3.1 * l0,
+            &mut neighbours,
+        );
+        let a = accelerations(&position, &kind, &neighbours, l0, &pressure);
+        let total: Vector<2> = a.iter().sum();
+        let scale: f64 = a.iter().map(|v| v.norm()).sum();
+        assert!(scale > 1.0, "forces act ({scale})");
+        assert!(
+            total.norm() < 1e-12 * scale,
+            "net force {total:?} against {scale}"
+        );
+    }
+}
