@@ -21,8 +21,11 @@ pub enum TimeStepping {
 }
 
 impl TimeStepping {
-    /// `Δt` for a step starting with fluid speed `max_speed`, capped so the step ends at `end` at
-    /// the latest.
+    /// `Δt` for a step starting with fluid speed `max_speed`, with `remaining` seconds to the end:
+    /// the step lands on the end when less than a step is left, and when less than two steps are
+    /// left the last two share the remainder equally, so that no step is shorter than half a step
+    /// (the correction turns the number-density error into a velocity `Δr/Δt`: a sliver of a last
+    /// step would kick the fluid).
     pub fn dt(&self, max_speed: f64, spacing: f64, viscosity: f64, remaining: f64) -> f64 {
         let dt = match *self {
             TimeStepping::Fixed { dt } => dt,
@@ -44,6 +47,8 @@ impl TimeStepping {
         // Land on `end` instead of overshooting it by a sliver (round-off in the sum of steps).
         if remaining < dt * (1.0 + 1e-6) {
             remaining.max(0.0)
+        } else if remaining < 2.0 * dt {
+            0.5 * remaining
         } else {
             dt
         }
@@ -65,5 +70,15 @@ mod tests {
         assert!((t.dt(10.0, 0.01, 0.0, 1.0) - 2e-4).abs() < 1e-18);
         assert!((t.dt(0.0, 0.01, 1.0, 1.0) - 1.25e-5).abs() < 1e-18);
         assert_eq!(t.dt(0.0, 0.01, 0.0, 4e-4), 4e-4);
+    }
+
+    #[test]
+    fn the_last_two_steps_share_a_remainder_below_two_steps() {
+        let t = TimeStepping::Fixed { dt: 1e-3 };
+        assert_eq!(t.dt(0.0, 0.01, 0.0, 1.0), 1e-3);
+        assert_eq!(t.dt(0.0, 0.01, 0.0, 2e-3), 1e-3);
+        assert_eq!(t.dt(0.0, 0.01, 0.0, 1.1e-3), 0.55e-3);
+        // Round-off in the sum of steps does not split the last step.
+        assert_eq!(t.dt(0.0, 0.01, 0.0, 1e-3 * (1.0 + 1e-9)), 1e-3 * (1.0 + 1e-9));
     }
 }
