@@ -3,7 +3,8 @@
 //! 1. explicit viscosity and gravity on fluid, 2. predict `u*`, `r*`, 3. collision,
 //! 4. number density `n*`, 5. free-surface test (β) and connectivity to the surface,
 //! 6. pressure Poisson equation (assembled sparse, solved by CG or Cholesky), 7. clamp `p ≥ 0`,
-//! 8. minimum-pressure gradient, 9. correction `u += a Δt`, `r += a Δt²`;
+//! 8. minimum-pressure gradient (or the variational one, an option: [`crate::pressure::variational`]),
+//! 9. correction `u += a Δt`, `r += a Δt²`;
 //!
 //! Then, with the `wall_reflection` option, fluid that crossed a wall plane is reflected
 //! ([`crate::walls`]), and particles that left the domain become ghosts. One Verlet neighbour list
