@@ -79,6 +79,9 @@ mod tests {
         assert_eq!(t.dt(0.0, 0.01, 0.0, 2e-3), 1e-3);
         assert_eq!(t.dt(0.0, 0.01, 0.0, 1.1e-3), 0.55e-3);
         // Round-off in the sum of steps does not split the last step.
-        assert_eq!(t.dt(0.0, 0.01, 0.0, 1e-3 * (1.0 + 1e-9)), 1e-3 * (1.0 + 1e-9));
+        assert_eq!(
+            t.dt(0.0, 0.01, 0.0, 1e-3 * (1.0 + 1e-9)),
+            1e-3 * (1.0 + 1e-9)
+        );
     }
 }
