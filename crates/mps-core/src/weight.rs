@@ -45,9 +45,7 @@ impl WeightFunction {
             w
         }
     }
-}
 
-impl WeightFunction {
     /// `dw/dr` at distance `r` for the effective radius `re`: `−r_e/r²` below `re` (0 below `r_min`
     /// for [`WeightFunction::Bounded`], where the weight is constant), 0 from `re` on. Computed, then
     /// selected, as [`WeightFunction::eval`].

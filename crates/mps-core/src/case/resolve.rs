@@ -70,6 +70,11 @@ impl SchemeOptions {
     }
 }
 
+/// A box as the case file writes it, for messages.
+fn box_text(min: &[f64], max: &[f64]) -> String {
+    format!("{{ min = {min:?}, max = {max:?} }}")
+}
+
 fn positive(key: &str, value: f64) -> Result<f64, CaseError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
@@ -310,15 +315,15 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
     };
     if let Some(FluidOverWall { block, tank, point }) = over_walls {
         let b = &fluid[block];
-        return Err(CaseError::invalid(
-            format!("geometry.fluid[{block}]"),
-            format_args!("{{ min = {:?}, max = {:?} }}", b.min, b.max),
-            format!(
+        return Err(CaseError::Invalid {
+            key: format!("geometry.fluid[{block}]"),
+            value: box_text(&b.min, &b.max),
+            reason: format!(
                 "covers the lattice point {point:?} of the wall or dummy layers of \
                  geometry.tank[{tank}] (fluid there would replace wall particles); keep fluid \
                  inside a tank's inner box"
             ),
-        ));
+        });
     }
     let domain = file
         .domain
@@ -330,15 +335,15 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             (0..dimension).any(|d| b.min[d] < min[d] - eps || b.max[d] > max[d] + eps)
         };
         if let Some(k) = fluid.iter().position(outside) {
-            return Err(CaseError::invalid(
-                "domain",
-                format_args!("{{ min = {min:?}, max = {max:?} }}"),
-                format!(
-                    "does not contain geometry.fluid[{k}] = {{ min = {:?}, max = {:?} }} (its \
-                     particles would start as ghosts)",
-                    fluid[k].min, fluid[k].max
+            return Err(CaseError::Invalid {
+                key: "domain".into(),
+                value: box_text(min, max),
+                reason: format!(
+                    "does not contain geometry.fluid[{k}] = {} (its particles would start as \
+                     ghosts)",
+                    box_text(&fluid[k].min, &fluid[k].max)
                 ),
-            ));
+            });
         }
     }
     let end_time = positive("time.end", file.time.end)?;
