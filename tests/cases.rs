@@ -102,6 +102,31 @@ fn cli_check_prints_particle_counts_without_running() {
     assert!(text.contains("domain min [-0.035, -0.035] max"), "{text}");
 }
 
+#[test]
+fn run_summary_names_the_solver_it_used() {
+    let out = scratch_dir("summary");
+    let run = |extra: &str| {
+        let path = out.join("case.toml");
+        std::fs::write(&path, format!("{GOOD}{extra}")).unwrap();
+        let options = mps_cli::RunOptions {
+            threads: Some(1),
+            output: Some(out.join("frames")),
+            max_steps: Some(3),
+            progress: false,
+        };
+        mps_cli::run(&path, &options).unwrap().to_string()
+    };
+    let cg = run("");
+    assert!(cg.contains("CG iterations per step: mean"), "{cg}");
+    let direct = run("[solver]\nkind = \"direct\"\n");
+    assert!(
+        direct.contains("pressure solve: sparse Cholesky (direct)"),
+        "{direct}"
+    );
+    assert!(!direct.contains("CG iterations"), "{direct}");
+    std::fs::remove_dir_all(out).unwrap();
+}
+
 fn write_case(dir: &Path, text: &str) -> PathBuf {
     let path = dir.join("bad.toml");
     std::fs::write(&path, text).unwrap();

@@ -4,9 +4,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::Instant;
 
-/// Reports simulated time, step, ETA and CG iterations.
+/// Reports simulated time, step, ETA and CG iterations (the direct solver has none).
 pub(crate) struct Progress {
     bar: Option<ProgressBar>,
+    iterative: bool,
     end_time: f64,
     next_line: f64,
     start: Instant,
@@ -14,7 +15,7 @@ pub(crate) struct Progress {
 }
 
 impl Progress {
-    pub(crate) fn new(end_time: f64, enabled: bool) -> Self {
+    pub(crate) fn new(end_time: f64, iterative: bool, enabled: bool) -> Self {
         let bar = (enabled && std::io::stderr().is_terminal()).then(|| {
             let bar = ProgressBar::with_draw_target(Some(1_000_000), ProgressDrawTarget::stderr());
             bar.set_style(
@@ -25,6 +26,7 @@ impl Progress {
         });
         Progress {
             bar,
+            iterative,
             end_time,
             next_line: 0.1,
             start: Instant::now(),
@@ -34,7 +36,12 @@ impl Progress {
 
     pub(crate) fn update(&mut self, time: f64, step: u64, iterations: usize) {
         let fraction = (time / self.end_time).clamp(0.0, 1.0);
-        let message = format!("t = {time:.4} s  step {step}  CG {iterations}");
+        let solve = if self.iterative {
+            format!("CG {iterations}")
+        } else {
+            "direct".to_owned()
+        };
+        let message = format!("t = {time:.4} s  step {step}  {solve}");
         if let Some(bar) = &self.bar {
             bar.set_position((fraction * 1e6) as u64);
             bar.set_message(message);

@@ -4,6 +4,7 @@ use crate::progress::Progress;
 use anyhow::Context;
 use mps_core::case::Case;
 use mps_core::io::FrameWriter;
+use mps_core::pressure::Solver;
 use mps_core::scheme::{Stage, StageProfile};
 use mps_core::{with_simulation, DynSimulation, ParticleKind, Simulation};
 use std::fmt;
@@ -32,6 +33,8 @@ pub struct RunSummary {
     pub steps: u64,
     /// Simulated time reached \[s\].
     pub time: f64,
+    /// Whether the pressure equation was solved by CG (`false`: the direct solver, no iterations).
+    pub iterative: bool,
     /// Mean CG iterations per step.
     pub mean_iterations: f64,
     /// Largest CG iteration count.
@@ -55,11 +58,15 @@ impl fmt::Display for RunSummary {
             "finished: t = {:.6} s after {} steps in {:.3} s wall",
             self.time, self.steps, self.wall_time
         )?;
-        writeln!(
-            f,
-            "  CG iterations per step: mean {:.2}, max {}",
-            self.mean_iterations, self.max_iterations
-        )?;
+        if self.iterative {
+            writeln!(
+                f,
+                "  CG iterations per step: mean {:.2}, max {}",
+                self.mean_iterations, self.max_iterations
+            )?;
+        } else {
+            writeln!(f, "  pressure solve: sparse Cholesky (direct)")?;
+        }
         writeln!(
             f,
             "  ghosts (fluid particles that left the domain): {}",
@@ -129,7 +136,8 @@ fn run_simulation<const D: usize>(
         .unwrap_or_else(|| case.output_folder.clone());
     let mut writer = FrameWriter::create(&folder, &case.name, &case.output_fields)?;
     writer.write(&sim.particles, sim.time)?;
-    let mut progress = Progress::new(case.end_time, options.progress);
+    let iterative = matches!(sim.parameters.solver, Solver::ConjugateGradient { .. });
+    let mut progress = Progress::new(case.end_time, iterative, options.progress);
     let max_steps = options.max_steps.unwrap_or(u64::MAX);
     let mut last_frame_step = 0;
     while !sim.finished() && sim.statistics.steps < max_steps {
@@ -149,6 +157,7 @@ fn run_simulation<const D: usize>(
         wall_time: start.elapsed().as_secs_f64(),
         steps: sim.statistics.steps,
         time: sim.time,
+        iterative,
         mean_iterations: sim.statistics.mean_iterations(),
         max_iterations: sim.statistics.max_iterations,
         ghosts: sim.statistics.ghosts,
