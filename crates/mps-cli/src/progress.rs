@@ -36,16 +36,20 @@ impl Progress {
 
     pub(crate) fn update(&mut self, time: f64, step: u64, iterations: usize) {
         let fraction = (time / self.end_time).clamp(0.0, 1.0);
-        let solve = if self.iterative {
-            format!("CG {iterations}")
-        } else {
-            "direct".to_owned()
+        // Formatted only when shown: a step allocates nothing here otherwise.
+        let message = || {
+            let solve = if self.iterative {
+                format!("CG {iterations}")
+            } else {
+                "direct".to_owned()
+            };
+            format!("t = {time:.4} s  step {step}  {solve}")
         };
-        let message = format!("t = {time:.4} s  step {step}  {solve}");
         if let Some(bar) = &self.bar {
             bar.set_position((fraction * 1e6) as u64);
-            bar.set_message(message);
+            bar.set_message(message());
         } else if self.enabled && fraction >= self.next_line {
+            let message = message();
             let elapsed = self.start.elapsed().as_secs_f64();
             let eta = elapsed * (1.0 - fraction) / fraction.max(1e-12);
             eprintln!(

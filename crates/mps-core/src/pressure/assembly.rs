@@ -18,6 +18,7 @@ use crate::neighbours::{Cutoff, NeighbourList};
 use crate::operators::Kernel;
 use crate::particles::Vector;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// Rows per parallel work chunk of the assembly.
 const ROWS_PER_CHUNK: usize = 512;
@@ -152,18 +153,7 @@ impl PressureSystem {
         self.col_idx.resize(total as usize, 0);
         self.values.resize(total as usize, 0.0);
         // Pass 2: each chunk of rows fills its own slice of the final arrays, in parallel.
-        let row_ptr = &self.row_ptr;
-        let mut pieces = Vec::with_capacity(particle_of.len().div_ceil(ROWS_PER_CHUNK));
-        let (mut columns, mut values) = (&mut self.col_idx[..], &mut self.values[..]);
-        for first in (0..particle_of.len()).step_by(ROWS_PER_CHUNK) {
-            let last = (first + ROWS_PER_CHUNK).min(particle_of.len());
-            let len = (row_ptr[last] - row_ptr[first]) as usize;
-            let (c_piece, c_rest) = std::mem::take(&mut columns).split_at_mut(len);
-            let (v_piece, v_rest) = std::mem::take(&mut values).split_at_mut(len);
-            pieces.push((first..last, c_piece, v_piece));
-            (columns, values) = (c_rest, v_rest);
-        }
-        pieces.into_par_iter().for_each(|(rows, columns, values)| {
+        let fill = |rows: Range<usize>, columns: &mut [u32], values: &mut [f64]| {
             let mut k = 0;
             for row in rows {
                 let i = particle_of[row] as usize;
@@ -200,6 +190,38 @@ impl PressureSystem {
                 (columns[at], values[at]) = (row as u32, diagonal);
             }
             debug_assert_eq!(k, columns.len());
-        });
+        };
+        let rows = 0..particle_of.len();
+        for_each_row_chunk(
+            rows,
+            &self.row_ptr,
+            &mut self.col_idx,
+            &mut self.values,
+            &fill,
+        );
     }
+}
+
+/// Calls `fill` on consecutive chunks of `ROWS_PER_CHUNK` rows of `rows` (which starts on a chunk
+/// boundary) with each chunk's slices of the entry arrays, in parallel: halves are split off
+/// recursively, so no list of pieces is allocated.
+fn for_each_row_chunk(
+    rows: Range<usize>,
+    row_ptr: &[u32],
+    columns: &mut [u32],
+    values: &mut [f64],
+    fill: &(impl Fn(Range<usize>, &mut [u32], &mut [f64]) + Sync),
+) {
+    if rows.len() <= ROWS_PER_CHUNK {
+        fill(rows, columns, values);
+        return;
+    }
+    let mid = rows.start + (rows.len() / ROWS_PER_CHUNK / 2).max(1) * ROWS_PER_CHUNK;
+    let split = (row_ptr[mid] - row_ptr[rows.start]) as usize;
+    let (c_low, c_high) = columns.split_at_mut(split);
+    let (v_low, v_high) = values.split_at_mut(split);
+    rayon::join(
+        || for_each_row_chunk(rows.start..mid, row_ptr, c_low, v_low, fill),
+        || for_each_row_chunk(mid..rows.end, row_ptr, c_high, v_high, fill),
+    );
 }

@@ -3,6 +3,7 @@
 //! gradient ([`variational`]).
 
 pub mod assembly;
+pub mod cholesky;
 pub mod gradient;
 pub mod incomplete_cholesky;
 pub mod multigrid;

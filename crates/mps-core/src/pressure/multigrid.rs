@@ -25,12 +25,11 @@
 //! Notay, Y. (2010), An aggregation-based algebraic multigrid method, *Electron. Trans. Numer. Anal.*
 //! 37, 123–146 (aggregation, over-correction of the coarse correction).
 
+use super::cholesky::{SparseCholesky, WorkStack};
 use super::operator::{sparse_dot, square_operator};
 use crate::rows::{counting_sort, RowChunks};
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::Llt;
-use faer::sparse::{SparseRowMatRef, SymbolicSparseRowMatRef};
-use faer::{MatMut, Side};
+use faer::dyn_stack::MemStack;
+use faer::sparse::SparseRowMatRef;
 use rayon::prelude::*;
 use std::sync::Mutex;
 
@@ -95,34 +94,6 @@ impl<'a> Rows<'a> {
         self.row_ptr.len().saturating_sub(1)
     }
 
-    /// Sparse Cholesky factor of these rows, in double precision (columns sorted within each row
-    /// first: coarse rows keep their entries in order of first appearance).
-    fn cholesky(&self) -> Result<Llt<u32, f64>, String> {
-        let n = self.nrows();
-        let mut col_idx = Vec::with_capacity(self.col_idx.len());
-        let mut values = Vec::with_capacity(self.values.len());
-        let mut row: Vec<(u32, f64)> = Vec::new();
-        for i in 0..n {
-            let range = self.row_ptr[i] as usize..self.row_ptr[i + 1] as usize;
-            row.clear();
-            row.extend(
-                self.col_idx[range.clone()]
-                    .iter()
-                    .zip(&self.values[range])
-                    .map(|(&j, &v)| (j, f64::from(v))),
-            );
-            row.sort_unstable_by_key(|e| e.0);
-            col_idx.extend(row.iter().map(|e| e.0));
-            values.extend(row.iter().map(|e| e.1));
-        }
-        SparseRowMatRef::new(
-            SymbolicSparseRowMatRef::new_checked(n, n, self.row_ptr, None, &col_idx),
-            &values,
-        )
-        .sp_cholesky(Side::Lower)
-        .map_err(|e| format!("coarsest level: {e:?}"))
-    }
-
     /// Row `i` times `x`.
     fn dot(&self, i: usize, x: &[f64]) -> f64 {
         let range = self.row_ptr[i] as usize..self.row_ptr[i + 1] as usize;
@@ -139,18 +110,31 @@ impl<'a> Rows<'a> {
 }
 
 /// One level: its matrix (empty on the finest level, which uses the pressure system's structure),
-/// inverse diagonal, and the aggregation onto the next level.
+/// inverse diagonal, cell keys and the aggregation onto the next level.
 #[derive(Clone, Debug, Default)]
 struct Level {
     matrix: Csr,
     inverse_diagonal: Vec<f64>,
+    /// Cell key of each unknown of this level (integer coordinates).
+    cell: Vec<[i64; 3]>,
+    aggregation: Aggregation,
+}
+
+/// The grouping of a level's unknowns into the next level's (empty on the coarsest level).
+#[derive(Clone, Debug, Default)]
+struct Aggregation {
     /// Coarse index of each unknown of this level.
     aggregate: Vec<u32>,
     /// Members of each coarse unknown, compressed (`member_ptr`, `members`), ascending.
     member_ptr: Vec<u32>,
     members: Vec<u32>,
-    /// Cell key of each unknown of this level (integer coordinates).
-    cell: Vec<[i64; 3]>,
+}
+
+/// Vectors of one cycle: one [`Scratch`] per level, and the coarsest solve's work space.
+#[derive(Debug, Default)]
+struct CycleScratch {
+    levels: Vec<Scratch>,
+    stack: WorkStack,
 }
 
 /// Vectors of one level used by a cycle.
@@ -173,14 +157,22 @@ struct Scratch {
 /// converges as before, to the double-precision system, while the sparse products, which are bound
 /// by memory bandwidth, read 8 instead of 12 bytes per nonzero. A hierarchy of a single level is
 /// the exact double-precision Cholesky factor of the system.
+///
+/// Every buffer is kept from one build to the next (levels, matrices, aggregations, the coarsest
+/// factor's values, the cycle's vectors), so a build allocates only when the problem grows and in
+/// the coarsest level's symbolic analysis ([`SparseCholesky`]).
 #[derive(Debug, Default)]
 pub struct Multigrid {
+    /// The levels in use are `levels[..depth]`; those below keep their buffers for later builds.
     levels: Vec<Level>,
+    depth: usize,
     /// The finest matrix's values rounded to f32.
     fine_values: Vec<f32>,
-    coarsest: Option<Llt<u32, f64>>,
-    scratch: Mutex<Vec<Scratch>>,
+    coarsest: SparseCholesky,
+    scratch: Mutex<CycleScratch>,
     rows: RowChunks<(u32, f64)>,
+    /// Buffers of [`aggregate`]: each unknown's box and the boxes' starts.
+    boxes: (Vec<usize>, Vec<u32>),
 }
 
 thread_local! {
@@ -199,74 +191,85 @@ impl Multigrid {
         cell: &[[i64; 3]],
     ) -> Result<(), String> {
         assert_eq!(matrix.nrows(), cell.len());
-        let mut keys = cell.to_vec();
-        let mut levels = std::mem::take(&mut self.levels);
-        levels.clear();
-        let mut fine_values = std::mem::take(&mut self.fine_values);
-        fine_values.clear();
-        fine_values.extend(matrix.val().iter().map(|&v| v as f32));
-        let mut coarse_matrix: Option<Csr> = None;
+        self.fine_values.clear();
+        self.fine_values
+            .extend(matrix.val().iter().map(|&v| v as f32));
+        if self.levels.is_empty() {
+            self.levels.push(Level::default());
+        }
+        self.levels[0].cell.clear();
+        self.levels[0].cell.extend_from_slice(cell);
+        let mut k = 0;
         loop {
-            let rows = coarse_matrix
-                .as_ref()
-                .map_or(Rows::of(matrix, &fine_values), Csr::rows);
-            let n = rows.nrows();
-            let inverse_diagonal = (0..n)
-                .map(|i| {
-                    1.0 / rows
-                        .row(i)
-                        .find(|&(j, _)| j == i)
-                        .map_or(f64::NAN, |(_, v)| v)
-                })
-                .collect();
-            let mut level = Level {
-                inverse_diagonal,
-                cell: keys,
-                ..Level::default()
-            };
-            let coarse_keys = if n <= COARSEST {
-                Vec::new()
+            if self.levels.len() == k + 1 {
+                self.levels.push(Level::default());
+            }
+            let (upper, lower) = self.levels.split_at_mut(k + 1);
+            let (level, next) = (&mut upper[k], &mut lower[0]);
+            let rows = if k == 0 {
+                Rows::of(matrix, &self.fine_values)
             } else {
-                aggregate(&mut level)
+                level.matrix.rows()
             };
-            if coarse_keys.is_empty() || coarse_keys.len() == n {
+            let n = rows.nrows();
+            level.inverse_diagonal.clear();
+            level.inverse_diagonal.extend((0..n).map(|i| {
+                1.0 / rows
+                    .row(i)
+                    .find(|&(j, _)| j == i)
+                    .map_or(f64::NAN, |(_, v)| v)
+            }));
+            let coarse = if n <= COARSEST {
+                0
+            } else {
+                aggregate(
+                    &level.cell,
+                    &mut level.aggregation,
+                    &mut self.boxes,
+                    &mut next.cell,
+                )
+            };
+            if coarse == 0 || coarse == n {
                 // Small enough, or aggregation no longer coarsens (isolated unknowns): solve here,
                 // the finest level itself in double precision.
-                level.aggregate.clear();
-                self.coarsest = Some(match coarse_matrix.take() {
-                    Some(coarse) => {
-                        let factor = coarse.rows().cholesky();
-                        level.matrix = coarse;
-                        factor?
-                    }
-                    None => matrix
-                        .sp_cholesky(Side::Lower)
-                        .map_err(|e| format!("single level: {e:?}"))?,
-                });
-                levels.push(level);
+                level.aggregation.aggregate.clear();
+                let factored = if k == 0 {
+                    let values = matrix.val();
+                    self.coarsest
+                        .factor(rows.row_ptr, rows.col_idx, |e| values[e])
+                        .map_err(|e| format!("single level: {e}"))
+                } else {
+                    self.coarsest
+                        .factor(rows.row_ptr, rows.col_idx, |e| f64::from(rows.values[e]))
+                        .map_err(|e| format!("coarsest level: {e}"))
+                };
+                self.depth = k + 1;
+                factored?;
                 break;
             }
-            let next = self.galerkin(&level, rows, coarse_keys.len());
-            level.matrix = coarse_matrix.take().unwrap_or_default();
-            keys = coarse_keys
-                .iter()
-                .map(|k| std::array::from_fn(|d| k[d].div_euclid(2)))
-                .collect();
-            levels.push(level);
-            coarse_matrix = Some(next);
+            galerkin(
+                &mut self.rows,
+                &level.aggregation,
+                rows,
+                coarse,
+                &mut next.matrix,
+            );
+            for key in &mut next.cell {
+                *key = std::array::from_fn(|d| key[d].div_euclid(2));
+            }
+            k += 1;
         }
-        let mut scratch = self.scratch.lock().expect("scratch lock");
-        scratch.resize_with(levels.len(), Scratch::default);
-        for (s, level) in scratch.iter_mut().zip(&levels) {
+        let scratch = self.scratch.get_mut().expect("scratch lock");
+        scratch.levels.resize_with(self.depth, Scratch::default);
+        for (s, level) in scratch.levels.iter_mut().zip(&self.levels) {
             let n = level.inverse_diagonal.len();
             s.rhs.resize(n, 0.0);
             s.x.resize(n, 0.0);
             s.residual.resize(n, 0.0);
             s.first.resize(n, 0.0);
         }
-        drop(scratch);
-        self.levels = levels;
-        self.fine_values = fine_values;
+        // Grown here, so that the cycles do not allocate.
+        scratch.stack.get(self.coarsest.solve_scratch());
         Ok(())
     }
 
@@ -280,57 +283,17 @@ impl Multigrid {
 
     /// The rows of level `k`.
     fn rows<'a>(&'a self, k: usize, fine: SparseRowMatRef<'a, u32, f64>) -> Rows<'a> {
-        if k == 0 && self.levels.len() > 1 {
+        if k == 0 && self.depth > 1 {
             Rows::of(fine, &self.fine_values)
         } else {
             self.levels[k].matrix.rows()
         }
     }
 
-    /// `Pᵀ A P` for `level`'s aggregation onto `coarse` unknowns. Each coarse row sums its
-    /// members' rows into a sparse accumulator; its entries stay in order of first appearance
-    /// (unsorted: the products do not need sorted columns), so every sum is taken in the same order
-    /// for any thread count.
-    fn galerkin(&mut self, level: &Level, fine: Rows<'_>, coarse: usize) -> Csr {
-        self.rows.build(coarse, |row, entries| {
-            SLOTS.with_borrow_mut(|slots| {
-                // Every slot is empty between rows; only the length may differ from the last use.
-                if slots.len() < coarse {
-                    slots.resize(coarse, u32::MAX);
-                }
-                let start = entries.len();
-                let members = &level.members
-                    [level.member_ptr[row] as usize..level.member_ptr[row + 1] as usize];
-                for &i in members {
-                    for (j, v) in fine.row(i as usize) {
-                        let c = level.aggregate[j];
-                        match slots[c as usize] {
-                            u32::MAX => {
-                                slots[c as usize] = entries.len() as u32;
-                                entries.push((c, v));
-                            }
-                            k => entries[k as usize].1 += v,
-                        }
-                    }
-                }
-                // Leave every slot empty again for the next row.
-                for &(c, _) in &entries[start..] {
-                    slots[c as usize] = u32::MAX;
-                }
-            });
-        });
-        let mut csr = Csr::default();
-        let (col_idx, values) = (&mut csr.col_idx, &mut csr.values);
-        self.rows.concat(&mut csr.row_ptr, |chunk| {
-            col_idx.extend(chunk.iter().map(|e| e.0));
-            values.extend(chunk.iter().map(|e| e.1 as f32));
-        });
-        csr
-    }
-
     /// One cycle: `scratch[0].x ≈ A⁻¹ scratch[0].rhs`.
-    fn cycle(&self, fine_matrix: SparseRowMatRef<'_, u32, f64>, scratch: &mut [Scratch]) {
-        self.cycle_level(0, fine_matrix, scratch);
+    fn cycle(&self, fine_matrix: SparseRowMatRef<'_, u32, f64>, scratch: &mut CycleScratch) {
+        let stack = scratch.stack.get(self.coarsest.solve_scratch());
+        self.cycle_level(0, fine_matrix, &mut scratch.levels, stack);
     }
 
     /// The cycle from level `k` down: `scratch[k].x ≈ A_k⁻¹ scratch[k].rhs`.
@@ -339,16 +302,13 @@ impl Multigrid {
         k: usize,
         fine_matrix: SparseRowMatRef<'_, u32, f64>,
         scratch: &mut [Scratch],
+        stack: &mut MemStack,
     ) {
-        let last = self.levels.len() - 1;
+        let last = self.depth - 1;
         if k == last {
             let s = &mut scratch[last];
             s.x.copy_from_slice(&s.rhs);
-            let n = s.x.len();
-            self.coarsest
-                .as_ref()
-                .expect("built")
-                .solve_in_place(MatMut::from_column_major_slice_mut(&mut s.x, n, 1));
+            self.coarsest.solve_in_place(&mut s.x, stack);
             return;
         }
         let (level, rows) = (&self.levels[k], self.rows(k, fine_matrix));
@@ -363,16 +323,16 @@ impl Multigrid {
                 .zip(&level.inverse_diagonal)
                 .for_each(|((x, b), d)| *x = OMEGA * d * b);
             residual(rows, s);
-            restrict(level, &s.residual, &mut coarse[0].rhs);
+            restrict(&level.aggregation, &s.residual, &mut coarse[0].rhs);
         }
-        self.cycle_level(k + 1, fine_matrix, scratch);
+        self.cycle_level(k + 1, fine_matrix, scratch, stack);
         if k + 1 < last {
             // W-cycle: a second visit of the level below, x_c += B_c (rhs_c − A_c x_c).
             let c = &mut scratch[k + 1];
             residual(self.rows(k + 1, fine_matrix), c);
             std::mem::swap(&mut c.first, &mut c.x);
             std::mem::swap(&mut c.rhs, &mut c.residual);
-            self.cycle_level(k + 1, fine_matrix, scratch);
+            self.cycle_level(k + 1, fine_matrix, scratch, stack);
             let c = &mut scratch[k + 1];
             c.x.par_iter_mut()
                 .with_min_len(MIN_ROWS_PER_TASK)
@@ -383,14 +343,61 @@ impl Multigrid {
         let (s, correction) = (&mut fine[k], &coarse[0].x);
         s.x.par_iter_mut()
             .with_min_len(MIN_ROWS_PER_TASK)
-            .zip(&level.aggregate)
+            .zip(&level.aggregation.aggregate)
             .for_each(|(x, &c)| *x += OVER_CORRECTION * correction[c as usize]);
         smooth(level, rows, s);
     }
 }
 
+/// `out = Pᵀ A P` for the aggregation `level` onto `coarse` unknowns, `fine` being `A`. Each coarse row sums its
+/// members' rows into a sparse accumulator; its entries stay in order of first appearance
+/// (unsorted: the products do not need sorted columns), so every sum is taken in the same order
+/// for any thread count.
+fn galerkin(
+    chunks: &mut RowChunks<(u32, f64)>,
+    level: &Aggregation,
+    fine: Rows<'_>,
+    coarse: usize,
+    out: &mut Csr,
+) {
+    chunks.build(coarse, |row, entries| {
+        SLOTS.with_borrow_mut(|slots| {
+            // Every slot is empty between rows; only the length may differ from the last use.
+            if slots.len() < coarse {
+                slots.resize(coarse, u32::MAX);
+            }
+            let start = entries.len();
+            let members =
+                &level.members[level.member_ptr[row] as usize..level.member_ptr[row + 1] as usize];
+            for &i in members {
+                for (j, v) in fine.row(i as usize) {
+                    let c = level.aggregate[j];
+                    match slots[c as usize] {
+                        u32::MAX => {
+                            slots[c as usize] = entries.len() as u32;
+                            entries.push((c, v));
+                        }
+                        k => entries[k as usize].1 += v,
+                    }
+                }
+            }
+            // Leave every slot empty again for the next row.
+            for &(c, _) in &entries[start..] {
+                slots[c as usize] = u32::MAX;
+            }
+        });
+    });
+    out.col_idx.clear();
+    out.values.clear();
+    let (col_idx, values) = (&mut out.col_idx, &mut out.values);
+    chunks.concat(&mut out.row_ptr, |chunk| {
+        col_idx.extend(chunk.iter().map(|e| e.0));
+        values.extend(chunk.iter().map(|e| e.1 as f32));
+    });
+}
+
 /// `coarse = Pᵀ residual` (sums over each aggregate's members).
-fn restrict(level: &Level, residual: &[f64], coarse: &mut [f64]) {
+fn restrict(level: &Aggregation, residual: &[f64], coarse: &mut [f64]) {
     coarse
         .par_iter_mut()
         .with_min_len(MIN_ROWS_PER_TASK)
@@ -424,22 +431,28 @@ fn smooth(level: &Level, matrix: Rows<'_>, s: &mut Scratch) {
         .for_each(|((x, r), d)| *x += OMEGA * d * r);
 }
 
-/// Groups `level`'s unknowns by cell key (aggregates numbered in ascending key order, members
-/// ascending), filling `aggregate`, `member_ptr` and `members`; returns each aggregate's key. A
-/// counting sort over the boxes of the keys' bounding box (at most a few times the number of
-/// unknowns: a level's cells hold about 2^D unknowns each, and the unknowns fill a good part of
-/// their bounding box); every occupied box is an aggregate.
-fn aggregate(level: &mut Level) -> Vec<[i64; 3]> {
-    let n = level.cell.len();
-    level.member_ptr.clear();
+/// Groups the unknowns of cell keys `cell` by key (aggregates numbered in ascending key order,
+/// members ascending) into `out`, writes each aggregate's key to `keys` and returns the number of
+/// aggregates. A counting sort over the boxes of the keys' bounding box (at most a few times the
+/// number of unknowns: a level's cells hold about 2^D unknowns each, and the unknowns fill a good
+/// part of their bounding box); every occupied box is an aggregate. `boxes` are reused buffers.
+fn aggregate(
+    cell: &[[i64; 3]],
+    out: &mut Aggregation,
+    boxes: &mut (Vec<usize>, Vec<u32>),
+    keys: &mut Vec<[i64; 3]>,
+) -> usize {
+    let n = cell.len();
+    out.member_ptr.clear();
+    keys.clear();
     if n == 0 {
-        level.aggregate.clear();
-        level.members.clear();
-        level.member_ptr.push(0);
-        return Vec::new();
+        out.aggregate.clear();
+        out.members.clear();
+        out.member_ptr.push(0);
+        return 0;
     }
     let (mut lo, mut hi) = ([i64::MAX; 3], [i64::MIN; 3]);
-    for key in &level.cell {
+    for key in cell {
         for d in 0..3 {
             lo[d] = lo[d].min(key[d]);
             hi[d] = hi[d].max(key[d]);
@@ -451,29 +464,24 @@ fn aggregate(level: &mut Level) -> Vec<[i64; 3]> {
         ((key[0] - lo[0]) as usize * extent[1] + (key[1] - lo[1]) as usize) * extent[2]
             + (key[2] - lo[2]) as usize
     };
-    let boxes: Vec<usize> = level.cell.iter().map(linear).collect();
-    let mut box_start = Vec::new();
-    counting_sort(
-        &boxes,
-        extent.iter().product(),
-        &mut box_start,
-        &mut level.members,
-    );
+    let (box_of, box_start) = boxes;
+    box_of.clear();
+    box_of.extend(cell.iter().map(linear));
+    counting_sort(box_of, extent.iter().product(), box_start, &mut out.members);
     // Every occupied box is an aggregate.
-    let mut keys = Vec::new();
     for first in box_start.windows(2).filter(|w| w[1] > w[0]).map(|w| w[0]) {
-        level.member_ptr.push(first);
-        keys.push(level.cell[level.members[first as usize] as usize]);
+        out.member_ptr.push(first);
+        keys.push(cell[out.members[first as usize] as usize]);
     }
-    level.member_ptr.push(n as u32);
-    level.aggregate.clear();
-    level.aggregate.resize(n, 0);
-    for (a, range) in level.member_ptr.windows(2).enumerate() {
-        for &i in &level.members[range[0] as usize..range[1] as usize] {
-            level.aggregate[i as usize] = a as u32;
+    out.member_ptr.push(n as u32);
+    out.aggregate.clear();
+    out.aggregate.resize(n, 0);
+    for (a, range) in out.member_ptr.windows(2).enumerate() {
+        for &i in &out.members[range[0] as usize..range[1] as usize] {
+            out.aggregate[i as usize] = a as u32;
         }
     }
-    keys
+    keys.len()
 }
 
 /// A [`Multigrid`] hierarchy together with the finest matrix it was built from: the preconditioner
@@ -491,9 +499,9 @@ impl MultigridCycle<'_> {
 
     fn apply_column(&self, out: &mut [f64], x: &[f64]) {
         let mut scratch = self.hierarchy.scratch.lock().expect("scratch lock");
-        scratch[0].rhs.copy_from_slice(x);
+        scratch.levels[0].rhs.copy_from_slice(x);
         self.hierarchy.cycle(self.fine, &mut scratch);
-        out.copy_from_slice(&scratch[0].x);
+        out.copy_from_slice(&scratch.levels[0].x);
     }
 }
 
@@ -503,8 +511,9 @@ square_operator!(MultigridCycle<'_>);
 mod tests {
     use super::*;
     use faer::dyn_stack::{MemStack, StackReq};
+    use faer::linalg::solvers::Solve;
     use faer::matrix_free::LinOp;
-    use faer::{MatRef, Par};
+    use faer::{MatRef, Par, Side};
 
     use crate::pressure::test_matrices::poisson;
 
@@ -515,12 +524,15 @@ mod tests {
         let cell: Vec<[i64; 3]> = (0..200i64)
             .map(|i| [(i * 7) % 5 - 2, (i * 13) % 9 - 6, (i * 3) % 2])
             .collect();
-        let mut level = Level {
-            cell: cell.clone(),
-            ..Level::default()
-        };
-        let keys = aggregate(&mut level);
-        assert!(aggregate(&mut Level::default()).is_empty());
+        let (mut level, mut boxes, mut keys) =
+            (Aggregation::default(), Default::default(), Vec::new());
+        assert_eq!(
+            aggregate(&cell, &mut level, &mut boxes, &mut keys),
+            keys.len()
+        );
+        let mut none = Vec::new();
+        assert_eq!(aggregate(&[], &mut level.clone(), &mut boxes, &mut none), 0);
+        assert!(none.is_empty());
         let mut order: Vec<usize> = (0..cell.len()).collect();
         order.sort_by_key(|&i| (cell[i], i));
         let mut expected_keys = order.iter().map(|&i| cell[i]).collect::<Vec<_>>();
@@ -563,7 +575,7 @@ mod tests {
         // 90 × 90 = 8100 unknowns: levels of 8100, 2025, 529 and 144 unknowns, so the W-cycle
         // visits two levels twice.
         let (a, mg) = hierarchy(90);
-        assert_eq!(mg.levels.len(), 4);
+        assert_eq!(mg.depth, 4);
         let mg = mg.cycle_for(a.as_ref());
         let n = a.nrows();
         let basis = |k: usize| {
@@ -592,12 +604,45 @@ mod tests {
         }
     }
 
+    /// A second build, of a same-sized system and of a smaller one, writes into the first build's
+    /// buffers: the same allocations, with the capacities the larger system needed (a fresh buffer
+    /// of the smaller system would be smaller, even where the allocator hands back the address).
+    #[test]
+    fn rebuilding_reuses_every_level_buffer() {
+        fn buffers(mg: &Multigrid) -> Vec<(*const u8, usize)> {
+            fn of<T>(v: &Vec<T>) -> (*const u8, usize) {
+                (v.as_ptr().cast(), v.capacity())
+            }
+            let mut out = vec![of(&mg.fine_values)];
+            for level in &mg.levels[..mg.depth] {
+                out.push(of(&level.matrix.values));
+                out.push(of(&level.matrix.col_idx));
+                out.push(of(&level.matrix.row_ptr));
+                out.push(of(&level.inverse_diagonal));
+                out.push(of(&level.cell));
+                out.push(of(&level.aggregation.members));
+                out.push(of(&level.aggregation.aggregate));
+            }
+            out
+        }
+        let (a, mut mg) = hierarchy(90);
+        let first = buffers(&mg);
+        mg.build(a.as_ref(), &poisson(90).1).unwrap();
+        assert_eq!(buffers(&mg), first);
+        // 2500, 625 and 157 unknowns: one level fewer, every buffer a quarter of the size or less.
+        let (smaller, cells) = poisson(50);
+        mg.build(smaller.as_ref(), &cells).unwrap();
+        let again = buffers(&mg);
+        assert_eq!(mg.depth, 3);
+        assert_eq!(again, first[..again.len()]);
+    }
+
     #[test]
     fn single_level_hierarchy_is_the_double_precision_direct_solve() {
         // 15 × 15 = 225 unknowns ≤ COARSEST: one level, factored from the f64 matrix (its diagonal,
         // 4.001 etc., is not exact in f32, so a factor of the rounded copy would differ by ~1e-7).
         let (a, mg) = hierarchy(15);
-        assert_eq!(mg.levels.len(), 1);
+        assert_eq!(mg.depth, 1);
         let n = a.nrows();
         let b: Vec<f64> = (0..n).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
         let x = apply(&mg.cycle_for(a.as_ref()), &b);

@@ -5,18 +5,17 @@
 //! the previous step's pressure (warm start) or from zero. Every operation is sequential or a
 //! row-wise gather, so the result does not depend on the thread count.
 
+use super::cholesky::{SparseCholesky, WorkStack};
 use super::incomplete_cholesky::IncompleteCholesky;
 use super::multigrid::Multigrid;
 use super::operator::{Diagonal, RowParallel};
 use crate::pressure::PressureSystem;
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::linalg::solvers::Solve;
 use faer::matrix_free::conjugate_gradient::{
     conjugate_gradient, conjugate_gradient_scratch, CgError, CgParams,
 };
 use faer::matrix_free::{InitialGuessStatus, Precond};
 use faer::sparse::SparseRowMatRef;
-use faer::{MatMut, MatRef, Par, Side};
+use faer::{MatMut, MatRef, Par};
 
 /// Preconditioner of the conjugate gradient.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -78,35 +77,13 @@ pub enum SolveError {
 }
 
 /// Reusable buffers of the solvers.
-#[derive(Default)]
+#[derive(Debug, Default)]
 pub struct SolverWorkspace {
     diagonal: Vec<f64>,
     incomplete_cholesky: IncompleteCholesky,
     multigrid: Multigrid,
-    stack: Option<(StackReq, MemBuffer)>,
-}
-
-impl std::fmt::Debug for SolverWorkspace {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SolverWorkspace")
-            .field("unknowns", &self.diagonal.len())
-            .finish_non_exhaustive()
-    }
-}
-
-impl SolverWorkspace {
-    fn stack(stack: &mut Option<(StackReq, MemBuffer)>, req: StackReq) -> &mut MemStack {
-        let grow = match stack {
-            Some((have, _)) => {
-                have.size_bytes() < req.size_bytes() || have.align_bytes() < req.align_bytes()
-            }
-            None => true,
-        };
-        if grow {
-            *stack = Some((req, MemBuffer::new(req)));
-        }
-        MemStack::new(&mut stack.as_mut().expect("allocated above").1)
-    }
+    cholesky: SparseCholesky,
+    stack: WorkStack,
 }
 
 /// `1/a_ii` of every row.
@@ -134,7 +111,7 @@ fn run_cg(
     solution: &mut [f64],
     tolerance: f64,
     max_iterations: usize,
-    stack: &mut Option<(StackReq, MemBuffer)>,
+    stack: &mut WorkStack,
 ) -> Result<SolveReport, SolveError> {
     let n = rhs.len();
     let operator = RowParallel(matrix);
@@ -156,7 +133,7 @@ fn run_cg(
         params,
         |_| {},
         Par::Seq,
-        SolverWorkspace::stack(stack, req),
+        stack.get(req),
     ) {
         Ok(info) => Ok(SolveReport {
             iterations: info.iter_count,
@@ -212,16 +189,21 @@ impl Solver {
             diagonal,
             incomplete_cholesky,
             multigrid,
+            cholesky,
             stack,
         } = workspace;
         match *self {
             Solver::Direct => {
-                let llt = matrix
-                    .sp_cholesky(Side::Lower)
-                    .map_err(|e| SolveError::NotPositiveDefinite(format!("Cholesky: {e:?}")))?;
-                let mut x = faer::Col::<f64>::from_fn(n, |i| system.rhs[i]);
-                llt.solve_in_place(x.as_mut());
-                solution.copy_from_slice(x.try_as_col_major().expect("contiguous").as_slice());
+                let values = matrix.val();
+                cholesky
+                    .factor(
+                        matrix.symbolic().row_ptr(),
+                        matrix.symbolic().col_idx(),
+                        |k| values[k],
+                    )
+                    .map_err(|e| SolveError::NotPositiveDefinite(format!("Cholesky: {e}")))?;
+                solution.copy_from_slice(&system.rhs);
+                cholesky.solve_in_place(solution, stack.get(cholesky.solve_scratch()));
                 Ok(SolveReport::default())
             }
             Solver::ConjugateGradient {

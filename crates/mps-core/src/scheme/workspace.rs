@@ -1,4 +1,5 @@
-//! Buffers the step reuses, so that a step allocates only when the problem grows.
+//! Buffers the step reuses, so that a step allocates only when the problem grows (and inside faer's
+//! symbolic Cholesky analysis of the multigrid's coarsest level, see [`crate::pressure::cholesky`]).
 
 use super::verlet::VerletList;
 use crate::free_surface::PressureRole;
