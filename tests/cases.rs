@@ -103,6 +103,32 @@ fn cli_check_prints_particle_counts_without_running() {
 }
 
 #[test]
+fn solver_kind_defaults_to_cg_within_a_solver_table() {
+    let case = Case::from_toml(
+        &format!("{GOOD}[solver]\npreconditioner = \"ic0\"\ntolerance = 1e-10\n"),
+        "ic0",
+        Path::new("."),
+    )
+    .unwrap();
+    assert_eq!(
+        case.solver,
+        mps_core::pressure::Solver::ConjugateGradient {
+            preconditioner: mps_core::pressure::Preconditioner::IncompleteCholesky,
+            tolerance: 1e-10,
+            max_iterations: 10_000,
+            warm_start: true,
+        }
+    );
+    let direct = Case::from_toml(
+        &format!("{GOOD}[solver]\nkind = \"direct\"\n"),
+        "direct",
+        Path::new("."),
+    )
+    .unwrap();
+    assert_eq!(direct.solver, mps_core::pressure::Solver::Direct);
+}
+
+#[test]
 fn run_summary_names_the_solver_it_used() {
     let out = scratch_dir("summary");
     let run = |extra: &str| {
@@ -194,6 +220,21 @@ fn bad_case_files_are_rejected_naming_key_value_and_reason() {
     );
     let kind = error_of(&GOOD.replace("kind = \"fixed\"", "kind = \"variable\""));
     assert!(kind.contains("variable"), "{kind}");
+    let direct_tolerance = error_of(&format!(
+        "{GOOD}[solver]\nkind = \"direct\"\ntolerance = 1e-10\n"
+    ));
+    assert!(
+        direct_tolerance.contains("solver.tolerance = 1e-10")
+            && direct_tolerance.contains("solver.kind = \"cg\" only"),
+        "{direct_tolerance}"
+    );
+    let direct_preconditioner = error_of(&format!(
+        "{GOOD}[solver]\nkind = \"direct\"\npreconditioner = \"ic0\"\n"
+    ));
+    assert!(
+        direct_preconditioner.contains("solver.preconditioner = \"ic0\""),
+        "{direct_preconditioner}"
+    );
     let over_walls = error_of(&GOOD.replace(
         "min = [0.0, 0.0]\nmax = [0.1, 0.2]",
         "min = [-0.05, 0.0]\nmax = [0.1, 0.2]",

@@ -119,22 +119,42 @@ pub enum PreconditionerFile {
     Multigrid,
 }
 
-/// `[solver]`, tagged by `kind`.
-#[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum SolverFile {
-    /// Conjugate gradient.
-    Cg {
-        /// Preconditioner.
-        #[serde(default)]
-        preconditioner: PreconditionerFile,
-        /// Relative residual tolerance.
-        tolerance: Option<f64>,
-        /// Iteration limit.
-        max_iterations: Option<usize>,
-        /// Warm start from the previous pressure.
-        warm_start: Option<bool>,
-    },
+impl PreconditionerFile {
+    /// The name as written in a case file.
+    pub fn name(self) -> &'static str {
+        match self {
+            PreconditionerFile::None => "none",
+            PreconditionerFile::Jacobi => "jacobi",
+            PreconditionerFile::Ic0 => "ic0",
+            PreconditionerFile::Multigrid => "multigrid",
+        }
+    }
+}
+
+/// `[solver]`: its `kind` (default `"cg"`) and the CG-only keys.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverFile {
+    /// Which solver.
+    #[serde(default)]
+    pub kind: SolverKindFile,
+    /// Preconditioner (CG only).
+    pub preconditioner: Option<PreconditionerFile>,
+    /// Relative residual tolerance (CG only).
+    pub tolerance: Option<f64>,
+    /// Iteration limit (CG only).
+    pub max_iterations: Option<usize>,
+    /// Warm start from the previous pressure (CG only).
+    pub warm_start: Option<bool>,
+}
+
+/// Solver names.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverKindFile {
+    /// Preconditioned conjugate gradient.
+    #[default]
+    Cg,
     /// Sparse Cholesky.
     Direct,
 }

@@ -202,49 +202,65 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
 }
 
 fn solver(file: Option<SolverFile>) -> Result<Solver, CaseError> {
-    let default = SolverFile::Cg {
-        preconditioner: PreconditionerFile::default(),
-        tolerance: None,
-        max_iterations: None,
-        warm_start: None,
-    };
-    Ok(match file.unwrap_or(default) {
-        SolverFile::Direct => Solver::Direct,
-        SolverFile::Cg {
-            preconditioner,
-            tolerance,
-            max_iterations,
-            warm_start,
-        } => {
-            let tolerance = tolerance.unwrap_or(1e-8);
-            if !(tolerance > 0.0 && tolerance < 1.0) {
-                return Err(CaseError::invalid(
-                    "solver.tolerance",
-                    tolerance,
-                    "must be in (0, 1) (a relative residual)",
-                ));
-            }
-            let max_iterations = max_iterations.unwrap_or(10_000);
-            if max_iterations == 0 {
-                return Err(CaseError::invalid(
-                    "solver.max_iterations",
-                    0,
-                    "must be at least 1",
-                ));
-            }
-            let preconditioner = match preconditioner {
-                PreconditionerFile::None => Preconditioner::None,
-                PreconditionerFile::Jacobi => Preconditioner::Jacobi,
-                PreconditionerFile::Ic0 => Preconditioner::IncompleteCholesky,
-                PreconditionerFile::Multigrid => Preconditioner::Multigrid,
-            };
-            Solver::ConjugateGradient {
-                preconditioner,
-                tolerance,
-                max_iterations,
-                warm_start: warm_start.unwrap_or(true),
-            }
+    let SolverFile {
+        kind,
+        preconditioner,
+        tolerance,
+        max_iterations,
+        warm_start,
+    } = file.unwrap_or_default();
+    if kind == SolverKindFile::Direct {
+        // Each CG-only key that is set, with its value as written in TOML.
+        let cg_only = [
+            (
+                "solver.preconditioner",
+                preconditioner.map(|p| format!("{:?}", p.name())),
+            ),
+            ("solver.tolerance", tolerance.map(|t| format!("{t:?}"))),
+            (
+                "solver.max_iterations",
+                max_iterations.map(|m| m.to_string()),
+            ),
+            ("solver.warm_start", warm_start.map(|w| w.to_string())),
+        ];
+        if let Some((key, Some(value))) = cg_only.into_iter().find(|(_, v)| v.is_some()) {
+            return Err(CaseError::Invalid {
+                key: key.into(),
+                value,
+                reason:
+                    "applies to solver.kind = \"cg\" only (the direct solver is exact to round-off)"
+                        .into(),
+            });
         }
+        return Ok(Solver::Direct);
+    }
+    let tolerance = tolerance.unwrap_or(1e-8);
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        return Err(CaseError::invalid(
+            "solver.tolerance",
+            tolerance,
+            "must be in (0, 1) (a relative residual)",
+        ));
+    }
+    let max_iterations = max_iterations.unwrap_or(10_000);
+    if max_iterations == 0 {
+        return Err(CaseError::invalid(
+            "solver.max_iterations",
+            0,
+            "must be at least 1",
+        ));
+    }
+    let preconditioner = match preconditioner.unwrap_or_default() {
+        PreconditionerFile::None => Preconditioner::None,
+        PreconditionerFile::Jacobi => Preconditioner::Jacobi,
+        PreconditionerFile::Ic0 => Preconditioner::IncompleteCholesky,
+        PreconditionerFile::Multigrid => Preconditioner::Multigrid,
+    };
+    Ok(Solver::ConjugateGradient {
+        preconditioner,
+        tolerance,
+        max_iterations,
+        warm_start: warm_start.unwrap_or(true),
     })
 }
 
