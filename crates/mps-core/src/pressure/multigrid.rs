@@ -176,7 +176,7 @@ pub struct Multigrid {
 }
 
 thread_local! {
-    /// The sparse accumulator of [`Multigrid::galerkin`], one per thread: the entry index of each
+    /// The sparse accumulator of [`galerkin`], one per thread: the entry index of each
     /// coarse column in the row being summed, `u32::MAX` when absent (kept across builds, so its
     /// memory is the largest coarse level per thread).
     static SLOTS: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
