@@ -35,7 +35,14 @@ fn main() {
     let start: f64 = args.get(2).map_or(0.1, |s| s.parse().expect("start time"));
     let steps: u64 = args.get(3).map_or(20, |s| s.parse().expect("steps"));
     let threads: usize = args.get(4).map_or(0, |s| s.parse().expect("threads"));
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../cases/dam_break_2d.toml");
+    // The source tree's case, or the working directory's where the binary was carried elsewhere
+    // (`benches/device.sh`).
+    let built_in = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../cases/dam_break_2d.toml");
+    let path = if built_in.exists() {
+        built_in
+    } else {
+        PathBuf::from("cases/dam_break_2d.toml")
+    };
     let mut case = Case::from_path(&path).unwrap_or_else(|e| panic!("{e}"));
     case.spacing = spacing;
     case.time_step = TimeStepping::Fixed { dt: 0.1 * spacing };
