@@ -233,18 +233,22 @@ impl Multigrid {
                 // Small enough, or aggregation no longer coarsens (isolated unknowns): solve here,
                 // the finest level itself in double precision.
                 level.aggregation.aggregate.clear();
-                let factored = if k == 0 {
-                    let values = matrix.val();
-                    self.coarsest
-                        .factor(rows.row_ptr, rows.col_idx, |e| values[e])
-                        .map_err(|e| format!("single level: {e}"))
+                let fine_values = matrix.val();
+                let name = if k == 0 {
+                    "single level"
                 } else {
-                    self.coarsest
-                        .factor(rows.row_ptr, rows.col_idx, |e| f64::from(rows.values[e]))
-                        .map_err(|e| format!("coarsest level: {e}"))
+                    "coarsest level"
                 };
+                let value = |e: usize| {
+                    if k == 0 {
+                        fine_values[e]
+                    } else {
+                        f64::from(rows.values[e])
+                    }
+                };
+                let factored = self.coarsest.factor(rows.row_ptr, rows.col_idx, value);
                 self.depth = k + 1;
-                factored?;
+                factored.map_err(|e| format!("{name}: {e}"))?;
                 break;
             }
             galerkin(
