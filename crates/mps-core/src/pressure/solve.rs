@@ -8,7 +8,7 @@
 use super::cholesky::{SparseCholesky, WorkStack};
 use super::incomplete_cholesky::IncompleteCholesky;
 use super::multigrid::Multigrid;
-use super::operator::{Diagonal, RowParallel};
+use super::operator::{sparse_dot, Diagonal, RowParallel};
 use crate::pressure::PressureSystem;
 use faer::matrix_free::conjugate_gradient::{
     conjugate_gradient, conjugate_gradient_scratch, CgError, CgParams,
@@ -61,7 +61,7 @@ pub struct SolveReport {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
     /// CG hit its iteration limit.
-    #[error("conjugate gradient did not reach the tolerance in {iterations} iterations (relative residual {residual:e})")]
+    #[error("conjugate gradient did not reach the tolerance in {iterations} iterations (relative residual {residual:.3e})")]
     NotConverged {
         /// The iteration limit.
         iterations: usize,
@@ -139,9 +139,11 @@ fn run_cg(
             iterations: info.iter_count,
             relative_residual: info.rel_residual,
         }),
-        Err(CgError::NoConvergence { rel_residual, .. }) => Err(SolveError::NotConverged {
+        // faer's `NoConvergence` carries the residual of the initial guess, not of the last
+        // iterate (faer 0.24); the last iterate is in `solution`, so measure its residual here.
+        Err(CgError::NoConvergence { .. }) => Err(SolveError::NotConverged {
             iterations: max_iterations,
-            residual: rel_residual,
+            residual: relative_residual(matrix, rhs, solution),
         }),
         Err(CgError::NonPositiveDefiniteOperator) => {
             Err(SolveError::NotPositiveDefinite("matrix".into()))
@@ -150,6 +152,23 @@ fn run_cg(
             Err(SolveError::NotPositiveDefinite("preconditioner".into()))
         }
     }
+}
+
+/// `‖b − A x‖₂ / ‖b‖₂`.
+fn relative_residual(matrix: SparseRowMatRef<'_, u32, f64>, rhs: &[f64], x: &[f64]) -> f64 {
+    let (row_ptr, col_idx, values) = (
+        matrix.symbolic().row_ptr(),
+        matrix.symbolic().col_idx(),
+        matrix.val(),
+    );
+    let squared = |v: f64| v * v;
+    let residual: f64 = (0..rhs.len())
+        .map(|i| {
+            let range = row_ptr[i] as usize..row_ptr[i + 1] as usize;
+            squared(rhs[i] - sparse_dot(&col_idx[range.clone()], &values[range], x))
+        })
+        .sum();
+    (residual / rhs.iter().map(|&b| squared(b)).sum::<f64>()).sqrt()
 }
 
 impl Solver {
@@ -259,5 +278,53 @@ impl Solver {
                 }
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pressure::test_matrices::poisson;
+
+    /// An unconverged CG reports the residual of its last iterate (faer's own error reports the
+    /// initial guess's, 1 from zero).
+    #[test]
+    fn unconverged_cg_reports_the_residual_it_reached() {
+        let (a, _) = poisson(30);
+        let a = a.as_ref();
+        let n = a.nrows();
+        let b: Vec<f64> = (0..n).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
+        let ones = vec![1.0; n];
+        let mut x = vec![0.0; n];
+        let error = run_cg(
+            a,
+            Diagonal(&ones),
+            &b,
+            &mut x,
+            1e-12,
+            5,
+            &mut WorkStack::default(),
+        )
+        .unwrap_err();
+        let SolveError::NotConverged {
+            iterations,
+            residual,
+        } = error
+        else {
+            panic!("{error:?}");
+        };
+        assert_eq!(iterations, 5);
+        let ax = a * faer::Mat::<f64>::from_fn(n, 1, |i, _| x[i]);
+        let reached = ((0..n).map(|i| (b[i] - ax[(i, 0)]).powi(2)).sum::<f64>()
+            / b.iter().map(|v| v * v).sum::<f64>())
+        .sqrt();
+        assert!(
+            reached < 0.9,
+            "five iterations reduce the residual: {reached}"
+        );
+        assert!(
+            (residual - reached).abs() <= 1e-12 * reached,
+            "{residual} vs {reached}"
+        );
     }
 }
