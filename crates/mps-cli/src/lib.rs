@@ -82,6 +82,13 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
 
 fn run_command(args: RunArgs) -> (anyhow::Result<()>, bool) {
     let case = args.case.expect("clap requires the case");
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    if let Some(warning) = args
+        .threads
+        .and_then(|t| oversubscription_warning(t.get(), cores))
+    {
+        eprintln!("{warning}");
+    }
     let options = RunOptions {
         threads: args.threads.map(std::num::NonZeroUsize::get),
         output: args.output,
@@ -90,4 +97,32 @@ fn run_command(args: RunArgs) -> (anyhow::Result<()>, bool) {
     };
     let result = run(&case, &options).map(|summary| eprintln!("{summary}"));
     (result, false)
+}
+
+/// The warning for `--threads` above the cores available: threads that share a core slow every
+/// parallel loop down (measured on 2 cores, the book case `cases/dam_break_2d_book.toml`: 2.1–2.2 s
+/// on 2 threads, 2.7–3.2 s on 16, 7.2–7.6 s on 64, over two minutes on 1024).
+fn oversubscription_warning(threads: usize, cores: usize) -> Option<String> {
+    (threads > cores).then(|| {
+        format!(
+            "warning: --threads {threads} is more than the {cores} cores available; \
+             the extra threads only slow the run down"
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::oversubscription_warning;
+
+    #[test]
+    fn more_threads_than_cores_is_warned_about() {
+        assert_eq!(oversubscription_warning(2, 2), None);
+        assert_eq!(oversubscription_warning(1, 16), None);
+        let warning = oversubscription_warning(64, 16).unwrap();
+        assert!(
+            warning.contains("--threads 64") && warning.contains("16 cores"),
+            "{warning}"
+        );
+    }
 }
