@@ -139,8 +139,21 @@ fn state_after(case: &Case, steps: usize, threads: usize) -> Vec<u64> {
     })
 }
 
+/// Thread counts compared with one thread: two, an odd count and the device machine's 16 (more
+/// threads than this machine's cores still split every loop as they would there).
+const THREAD_COUNTS: [usize; 3] = [2, 5, 16];
+
+/// Whether `case` gives the same bits after `steps` steps on one thread as on each of
+/// [`THREAD_COUNTS`]; the first count that differs.
+fn thread_count_that_differs(case: &Case, steps: usize) -> Option<usize> {
+    let one = state_after(case, steps, 1);
+    THREAD_COUNTS
+        .into_iter()
+        .find(|&threads| state_after(case, steps, threads) != one)
+}
+
 #[test]
-fn results_are_bitwise_identical_on_one_and_two_threads() {
+fn results_are_bitwise_identical_for_any_thread_count() {
     let cg = |preconditioner| Solver::ConjugateGradient {
         preconditioner,
         tolerance: 1e-8,
@@ -157,9 +170,10 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
         let mut case = book_case();
         case.solver = solver;
         case.scheme = mps_core::case::SchemeOptions::DEFAULT;
-        assert!(
-            state_after(&case, 60, 1) == state_after(&case, 60, 2),
-            "{solver:?} differs between 1 and 2 threads"
+        assert_eq!(
+            thread_count_that_differs(&case, 60),
+            None,
+            "{solver:?} differs from one thread"
         );
     }
     let mut case = book_case();
@@ -167,9 +181,10 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
         pressure_gradient: PressureGradient::Variational,
         ..mps_core::case::SchemeOptions::DEFAULT
     };
-    assert!(
-        state_after(&case, 60, 1) == state_after(&case, 60, 2),
-        "the variational gradient differs between 1 and 2 threads"
+    assert_eq!(
+        thread_count_that_differs(&case, 60),
+        None,
+        "the variational gradient differs from one thread"
     );
 }
 
@@ -177,11 +192,11 @@ fn results_are_bitwise_identical_on_one_and_two_threads() {
 /// more than one task of rows on the two finest levels) and deep enough for the W-cycle's second
 /// visits: [`fine_thesis_case`], 10 steps.
 #[test]
-fn multigrid_results_are_bitwise_identical_on_one_and_two_threads_at_20k_unknowns() {
-    let case = fine_thesis_case();
-    assert!(
-        state_after(&case, 10, 1) == state_after(&case, 10, 2),
-        "multigrid differs between 1 and 2 threads"
+fn multigrid_results_are_bitwise_identical_for_any_thread_count_at_20k_unknowns() {
+    assert_eq!(
+        thread_count_that_differs(&fine_thesis_case(), 10),
+        None,
+        "multigrid differs from one thread"
     );
 }
 
