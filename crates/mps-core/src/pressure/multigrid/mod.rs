@@ -36,6 +36,7 @@ use self::cycle::{CycleScratch, Scratch};
 use super::cholesky::SparseCholesky;
 use crate::rows::RowChunks;
 use faer::sparse::SparseRowMatRef;
+use rayon::prelude::*;
 use std::sync::Mutex;
 
 /// Damped-Jacobi weight. The PPE matrix and its Galerkin products are weakly diagonally dominant, so
@@ -106,8 +107,13 @@ impl Multigrid {
     ) -> Result<(), String> {
         assert_eq!(matrix.nrows(), cell.len());
         self.fine_values.clear();
-        self.fine_values
-            .extend(matrix.val().iter().map(|&v| v as f32));
+        self.fine_values.par_extend(
+            matrix
+                .val()
+                .par_iter()
+                .with_min_len(MIN_ROWS_PER_TASK)
+                .map(|&v| v as f32),
+        );
         if self.levels.is_empty() {
             self.levels.push(Level::default());
         }
@@ -127,12 +133,17 @@ impl Multigrid {
             };
             let n = rows.nrows();
             level.inverse_diagonal.clear();
-            level.inverse_diagonal.extend((0..n).map(|i| {
-                1.0 / rows
-                    .row(i)
-                    .find(|&(j, _)| j == i)
-                    .map_or(f64::NAN, |(_, v)| v)
-            }));
+            level.inverse_diagonal.par_extend(
+                (0..n)
+                    .into_par_iter()
+                    .with_min_len(MIN_ROWS_PER_TASK)
+                    .map(|i| {
+                        1.0 / rows
+                            .row(i)
+                            .find(|&(j, _)| j == i)
+                            .map_or(f64::NAN, |(_, v)| v)
+                    }),
+            );
             let coarse = if n <= COARSEST {
                 0
             } else {
