@@ -129,7 +129,7 @@ fn solver_kind_defaults_to_cg_within_a_solver_table() {
 }
 
 #[test]
-fn run_summary_names_the_solver_it_used() {
+fn run_summary_names_the_solver_and_times_the_output() {
     let out = scratch_dir("summary");
     let run = |extra: &str| {
         let path = out.join("case.toml");
@@ -140,11 +140,17 @@ fn run_summary_names_the_solver_it_used() {
             max_steps: Some(3),
             progress: false,
         };
-        mps_cli::run(&path, &options).unwrap().to_string()
+        mps_cli::run(&path, &options).unwrap()
     };
-    let cg = run("");
+    let summary = run("");
+    assert!(summary.output_time > 0.0, "the frames' writing is timed");
+    let cg = summary.to_string();
     assert!(cg.contains("CG iterations per step: mean"), "{cg}");
-    let direct = run("[solver]\nkind = \"direct\"\n");
+    assert!(
+        cg.contains(&format!(", output {:.3} s (", summary.output_time)),
+        "the profile lists the output: {cg}"
+    );
+    let direct = run("[solver]\nkind = \"direct\"\n").to_string();
     assert!(
         direct.contains("pressure solve: sparse Cholesky (direct)"),
         "{direct}"

@@ -49,6 +49,8 @@ pub struct RunSummary {
     pub peak_memory: Option<u64>,
     /// Wall time per stage of the step.
     pub profile: StageProfile,
+    /// Wall time spent writing frames \[s\].
+    pub output_time: f64,
 }
 
 impl fmt::Display for RunSummary {
@@ -72,16 +74,20 @@ impl fmt::Display for RunSummary {
             "  ghosts (fluid particles that left the domain): {}",
             self.ghosts
         )?;
-        let total = self.profile.total().max(f64::MIN_POSITIVE);
-        let stages: Vec<String> = Stage::ALL
+        let parts: Vec<(&str, f64)> = Stage::ALL
             .iter()
-            .map(|&s| {
-                format!(
-                    "{} {:.3} s ({:.0} %)",
-                    s.name(),
-                    self.profile.seconds(s),
-                    100.0 * self.profile.seconds(s) / total
-                )
+            .map(|&s| (s.name(), self.profile.seconds(s)))
+            .chain([("output", self.output_time)])
+            .collect();
+        let total = parts
+            .iter()
+            .map(|p| p.1)
+            .sum::<f64>()
+            .max(f64::MIN_POSITIVE);
+        let stages: Vec<String> = parts
+            .iter()
+            .map(|&(name, seconds)| {
+                format!("{name} {seconds:.3} s ({:.0} %)", 100.0 * seconds / total)
             })
             .collect();
         writeln!(f, "  stages: {}", stages.join(", "))?;
@@ -135,7 +141,14 @@ fn run_simulation<const D: usize>(
         .clone()
         .unwrap_or_else(|| case.output_folder.clone());
     let mut writer = FrameWriter::create(&folder, &case.name, &case.output_fields)?;
-    writer.write(&sim.particles, sim.time)?;
+    let mut output_time = 0.0;
+    let mut write = |writer: &mut FrameWriter, sim: &Simulation<D>| {
+        let clock = Instant::now();
+        let written = writer.write(&sim.particles, sim.time);
+        output_time += clock.elapsed().as_secs_f64();
+        written
+    };
+    write(&mut writer, sim)?;
     let iterative = matches!(sim.parameters.solver, Solver::ConjugateGradient { .. });
     let mut progress = Progress::new(case.end_time, iterative, options.progress);
     let max_steps = options.max_steps.unwrap_or(u64::MAX);
@@ -145,12 +158,12 @@ fn run_simulation<const D: usize>(
         let step = sim.statistics.steps;
         progress.update(sim.time, step, report.solve.iterations);
         if step % case.output_interval == 0 {
-            writer.write(&sim.particles, sim.time)?;
+            write(&mut writer, sim)?;
             last_frame_step = step;
         }
     }
     if last_frame_step != sim.statistics.steps {
-        writer.write(&sim.particles, sim.time)?;
+        write(&mut writer, sim)?;
     }
     progress.finish();
     Ok(RunSummary {
@@ -167,6 +180,7 @@ fn run_simulation<const D: usize>(
             .unwrap_or_else(|_| writer.series_path()),
         peak_memory: peak_memory(),
         profile: sim.profile,
+        output_time,
     })
 }
 
