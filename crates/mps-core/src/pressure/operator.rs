@@ -6,7 +6,7 @@ use faer::{MatMut, MatRef};
 use rayon::prelude::*;
 
 /// Rows per rayon task: below this a product runs on one thread (rayon's overhead would dominate).
-const MIN_ROWS_PER_TASK: usize = 4096;
+pub(crate) const MIN_ROWS_PER_TASK: usize = 4096;
 
 /// Implements faer's `LinOp` and `Precond` for a square operator type from two methods:
 /// `fn dimension(&self) -> usize` and `fn apply_column(&self, out: &mut [f64], x: &[f64])`
@@ -87,6 +87,30 @@ pub(crate) fn sparse_dot<V: Copy + Into<f64>>(columns: &[u32], values: &[V], x: 
         }
     }
     (partial[0] + partial[1]) + (partial[2] + partial[3]) + tail
+}
+
+/// `out[i] = 1 / a_ii` for the compressed rows `row_ptr`/`col_idx`/`values` (every row holds its
+/// diagonal entry), in parallel.
+pub(crate) fn inverse_diagonal<V: Copy + Into<f64> + Sync>(
+    row_ptr: &[u32],
+    col_idx: &[u32],
+    values: &[V],
+    out: &mut Vec<f64>,
+) {
+    out.clear();
+    out.par_extend(
+        (0..row_ptr.len().saturating_sub(1))
+            .into_par_iter()
+            .with_min_len(MIN_ROWS_PER_TASK)
+            .map(|i| {
+                let range = row_ptr[i] as usize..row_ptr[i + 1] as usize;
+                let k = col_idx[range.clone()]
+                    .iter()
+                    .position(|&j| j as usize == i)
+                    .expect("diagonal entry");
+                1.0 / values[range.start + k].into()
+            }),
+    );
 }
 
 /// The matrix as a faer operator whose product runs row-parallel on rayon (faer's own sparse

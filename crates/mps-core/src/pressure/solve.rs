@@ -8,7 +8,7 @@
 use super::cholesky::{SparseCholesky, WorkStack};
 use super::incomplete_cholesky::IncompleteCholesky;
 use super::multigrid::Multigrid;
-use super::operator::{sparse_dot, Diagonal, RowParallel};
+use super::operator::{inverse_diagonal, sparse_dot, Diagonal, RowParallel};
 use crate::pressure::PressureSystem;
 use faer::matrix_free::conjugate_gradient::{
     conjugate_gradient, conjugate_gradient_scratch, CgError, CgParams,
@@ -84,24 +84,6 @@ pub struct SolverWorkspace {
     multigrid: Multigrid,
     cholesky: SparseCholesky,
     stack: WorkStack,
-}
-
-/// `1/a_ii` of every row.
-fn inverse_diagonal(matrix: SparseRowMatRef<'_, u32, f64>, out: &mut Vec<f64>) {
-    let (row_ptr, col_idx, values) = (
-        matrix.symbolic().row_ptr(),
-        matrix.symbolic().col_idx(),
-        matrix.val(),
-    );
-    out.clear();
-    out.extend((0..matrix.nrows()).map(|i| {
-        let range = row_ptr[i] as usize..row_ptr[i + 1] as usize;
-        let k = col_idx[range.clone()]
-            .iter()
-            .position(|&j| j as usize == i)
-            .expect("diagonal entry");
-        1.0 / values[range.start + k]
-    }));
 }
 
 fn run_cg(
@@ -233,7 +215,12 @@ impl Solver {
             } => match preconditioner {
                 Preconditioner::None | Preconditioner::Jacobi => {
                     if preconditioner == Preconditioner::Jacobi {
-                        inverse_diagonal(matrix, diagonal);
+                        inverse_diagonal(
+                            matrix.symbolic().row_ptr(),
+                            matrix.symbolic().col_idx(),
+                            matrix.val(),
+                            diagonal,
+                        );
                     } else {
                         diagonal.clear();
                         diagonal.resize(n, 1.0);

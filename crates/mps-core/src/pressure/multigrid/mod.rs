@@ -34,6 +34,7 @@ use self::coarsening::{aggregate, galerkin, Aggregation, Csr, Rows};
 pub use self::cycle::MultigridCycle;
 use self::cycle::{CycleScratch, Scratch};
 use super::cholesky::SparseCholesky;
+use super::operator::{inverse_diagonal, MIN_ROWS_PER_TASK};
 use crate::rows::RowChunks;
 use faer::sparse::SparseRowMatRef;
 use rayon::prelude::*;
@@ -55,8 +56,6 @@ const OMEGA: f64 = 0.9;
 const OVER_CORRECTION: f64 = 1.7;
 /// Largest level solved directly.
 const COARSEST: usize = 400;
-/// Rows per rayon task.
-const MIN_ROWS_PER_TASK: usize = 4096;
 
 /// One level: its matrix (empty on the finest level, which uses the pressure system's structure),
 /// inverse diagonal, cell keys and the aggregation onto the next level.
@@ -132,17 +131,11 @@ impl Multigrid {
                 level.matrix.rows()
             };
             let n = rows.nrows();
-            level.inverse_diagonal.clear();
-            level.inverse_diagonal.par_extend(
-                (0..n)
-                    .into_par_iter()
-                    .with_min_len(MIN_ROWS_PER_TASK)
-                    .map(|i| {
-                        1.0 / rows
-                            .row(i)
-                            .find(|&(j, _)| j == i)
-                            .map_or(f64::NAN, |(_, v)| v)
-                    }),
+            inverse_diagonal(
+                rows.row_ptr,
+                rows.col_idx,
+                rows.values,
+                &mut level.inverse_diagonal,
             );
             let coarse = if n <= COARSEST {
                 0
