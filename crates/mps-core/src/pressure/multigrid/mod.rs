@@ -63,7 +63,8 @@ const COARSEST: usize = 400;
 struct Level {
     matrix: Csr,
     inverse_diagonal: Vec<f64>,
-    /// Cell key of each unknown of this level (integer coordinates).
+    /// Cell key of each unknown of this level (integer coordinates; empty on the finest level,
+    /// whose keys are the ones [`Multigrid::build`] is given).
     cell: Vec<[i64; 3]>,
     aggregation: Aggregation,
 }
@@ -116,8 +117,6 @@ impl Multigrid {
         if self.levels.is_empty() {
             self.levels.push(Level::default());
         }
-        self.levels[0].cell.clear();
-        self.levels[0].cell.extend_from_slice(cell);
         let mut k = 0;
         loop {
             if self.levels.len() == k + 1 {
@@ -140,8 +139,9 @@ impl Multigrid {
             let coarse = if n <= COARSEST {
                 0
             } else {
+                let keys = if k == 0 { cell } else { &level.cell };
                 aggregate(
-                    &level.cell,
+                    keys,
                     &mut level.aggregation,
                     &mut self.boxes,
                     &mut next.cell,
