@@ -22,6 +22,25 @@ impl Kernel {
     }
 }
 
+/// Calls `add(j, w_ij)` for every neighbour `j` of `i` with `include(j)`, in list order.
+#[inline]
+fn for_each_weight<const D: usize>(
+    positions: &[Vector<D>],
+    neighbours: &NeighbourList,
+    kernel: Kernel,
+    i: usize,
+    include: &impl Fn(usize) -> bool,
+    mut add: impl FnMut(usize, f64),
+) {
+    for &j in neighbours.of(i) {
+        let j = j as usize;
+        if include(j) {
+            let distance = (positions[j] - positions[i]).norm_squared().sqrt();
+            add(j, kernel.weight(distance));
+        }
+    }
+}
+
 /// Number density `n_i = Σ_{j≠i, include(j)} w_ij` for every `i` with `target(i)`; 0 elsewhere.
 pub fn number_density<const D: usize>(
     positions: &[Vector<D>],
@@ -33,15 +52,8 @@ pub fn number_density<const D: usize>(
 ) {
     out.par_iter_mut().enumerate().for_each(|(i, n)| {
         *n = 0.0;
-        if !target(i) {
-            return;
-        }
-        for &j in neighbours.of(i) {
-            let j = j as usize;
-            if include(j) {
-                let distance = (positions[j] - positions[i]).norm_squared().sqrt();
-                *n += kernel.weight(distance);
-            }
+        if target(i) {
+            for_each_weight(positions, neighbours, kernel, i, &include, |_, w| *n += w);
         }
     });
 }
@@ -155,16 +167,11 @@ pub fn laplacian<const D: usize>(
         if !target(i) {
             return;
         }
-        for &j in neighbours.of(i) {
-            let j = j as usize;
-            if include(j) {
-                let distance = (positions[j] - positions[i]).norm_squared().sqrt();
-                let w = kernel.weight(distance);
-                for d in 0..D {
-                    lap[d] += (field[j][d] - field[i][d]) * w;
-                }
+        for_each_weight(positions, neighbours, kernel, i, &include, |j, w| {
+            for d in 0..D {
+                lap[d] += (field[j][d] - field[i][d]) * w;
             }
-        }
+        });
         *lap *= a;
     });
 }
@@ -182,11 +189,9 @@ pub fn laplacian_scalar<const D: usize>(
     let a = 2.0 * D as f64 / (n0 * lambda);
     out.par_iter_mut().enumerate().for_each(|(i, lap)| {
         *lap = 0.0;
-        for &j in neighbours.of(i) {
-            let j = j as usize;
-            let distance = (positions[j] - positions[i]).norm_squared().sqrt();
-            *lap += (field[j] - field[i]) * kernel.weight(distance);
-        }
+        for_each_weight(positions, neighbours, kernel, i, &|_| true, |j, w| {
+            *lap += (field[j] - field[i]) * w;
+        });
         *lap *= a;
     });
 }
