@@ -124,7 +124,8 @@ impl RowParallel<'_> {
         self.0.nrows()
     }
 
-    fn apply_column(&self, out: &mut [f64], x: &[f64]) {
+    /// `out = A x`.
+    pub(crate) fn apply_column(&self, out: &mut [f64], x: &[f64]) {
         let (row_ptr, col_idx, values) = (
             self.0.symbolic().row_ptr(),
             self.0.symbolic().col_idx(),

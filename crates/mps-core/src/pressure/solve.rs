@@ -8,7 +8,7 @@
 use super::cholesky::{SparseCholesky, WorkStack};
 use super::incomplete_cholesky::IncompleteCholesky;
 use super::multigrid::Multigrid;
-use super::operator::{inverse_diagonal, sparse_dot, Diagonal, RowParallel};
+use super::operator::{inverse_diagonal, Diagonal, RowParallel};
 use crate::pressure::PressureSystem;
 use faer::matrix_free::conjugate_gradient::{
     conjugate_gradient, conjugate_gradient_scratch, CgError, CgParams,
@@ -138,18 +138,10 @@ fn run_cg(
 
 /// `‖b − A x‖₂ / ‖b‖₂`.
 fn relative_residual(matrix: SparseRowMatRef<'_, u32, f64>, rhs: &[f64], x: &[f64]) -> f64 {
-    let (row_ptr, col_idx, values) = (
-        matrix.symbolic().row_ptr(),
-        matrix.symbolic().col_idx(),
-        matrix.val(),
-    );
+    let mut ax = vec![0.0; rhs.len()];
+    RowParallel(matrix).apply_column(&mut ax, x);
     let squared = |v: f64| v * v;
-    let residual: f64 = (0..rhs.len())
-        .map(|i| {
-            let range = row_ptr[i] as usize..row_ptr[i + 1] as usize;
-            squared(rhs[i] - sparse_dot(&col_idx[range.clone()], &values[range], x))
-        })
-        .sum();
+    let residual: f64 = rhs.iter().zip(&ax).map(|(b, y)| squared(b - y)).sum();
     (residual / rhs.iter().map(|&b| squared(b)).sum::<f64>()).sqrt()
 }
 
