@@ -1,6 +1,7 @@
 //! Steps reuse their buffers (issue 3: the pressure system, neighbour lists, operators and solvers
 //! keep their memory from one step to the next). A counting global allocator (dhat's, in testing
-//! mode) counts the heap allocations of steps 600–700 of the thesis case for every solver.
+//! mode) counts the heap allocations of steps 400–450 of the thesis case for every solver, on 1 and 2
+//! threads.
 //!
 //! One test function: dhat counts for the whole process and allows one profiler at a time.
 
@@ -13,8 +14,9 @@ use mps_core::Simulation;
 #[global_allocator]
 static ALLOCATOR: dhat::Alloc = dhat::Alloc;
 
-/// Steps counted, after [`WARM_UP`] steps (the flow has developed, the buffers have grown).
+/// Steps counted, after [`WARM_UP`] steps.
 const COUNTED: u64 = 50;
+/// Steps before counting: the flow has developed and the buffers have grown.
 const WARM_UP: usize = 400;
 
 /// Heap allocations and bytes allocated per step over [`COUNTED`] steps after [`WARM_UP`].
@@ -41,7 +43,7 @@ fn allocations_per_step(case: &Case, threads: usize) -> (f64, f64) {
 
 /// The most a step may allocate with `solver`: (allocations, bytes) per step.
 ///
-/// IC(0) and Jacobi CG allocate nothing (measured: 0; the bound leaves room for a buffer that
+/// CG with IC(0), Jacobi or no preconditioner allocates nothing (measured: 0; the bound leaves room for a buffer that
 /// grows now and then as the lists lengthen). The multigrid and the direct solver call faer's
 /// symbolic Cholesky analysis in every step whose pattern differs from the last (the coarsest
 /// level's, which changes with the aggregates, or the whole matrix's), which returns owned
@@ -61,19 +63,8 @@ fn allowed(solver: &Solver) -> (f64, f64) {
 
 #[test]
 fn steps_reuse_their_buffers() {
-    let cg = |preconditioner| Solver::ConjugateGradient {
-        preconditioner,
-        tolerance: 1e-8,
-        max_iterations: 10_000,
-        warm_start: true,
-    };
     let thesis = common::shipped_case("dam_break_2d.toml");
-    for solver in [
-        cg(Preconditioner::Multigrid),
-        cg(Preconditioner::IncompleteCholesky),
-        cg(Preconditioner::Jacobi),
-        Solver::Direct,
-    ] {
+    for solver in common::every_solver() {
         let mut case = thesis.clone();
         case.solver = solver;
         let (max_blocks, max_bytes) = allowed(&solver);

@@ -154,19 +154,7 @@ fn thread_count_that_differs(case: &Case, steps: usize) -> Option<usize> {
 
 #[test]
 fn results_are_bitwise_identical_for_any_thread_count() {
-    let cg = |preconditioner| Solver::ConjugateGradient {
-        preconditioner,
-        tolerance: 1e-8,
-        max_iterations: 10_000,
-        warm_start: true,
-    };
-    for solver in [
-        cg(Preconditioner::None),
-        cg(Preconditioner::Jacobi),
-        cg(Preconditioner::IncompleteCholesky),
-        cg(Preconditioner::Multigrid),
-        Solver::Direct,
-    ] {
+    for solver in common::every_solver() {
         let mut case = book_case();
         case.solver = solver;
         case.scheme = mps_core::case::SchemeOptions::DEFAULT;

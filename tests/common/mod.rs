@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use mps_core::case::Case;
+use mps_core::pressure::{Preconditioner, Solver};
 use std::path::PathBuf;
 
 /// The repository root.
@@ -41,4 +42,22 @@ pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T 
         .build()
         .expect("thread pool")
         .install(f)
+}
+
+/// Every solver option: CG with each preconditioner (tolerance 1e-8, warm start) and the direct
+/// solver.
+pub fn every_solver() -> [Solver; 5] {
+    let cg = |preconditioner| Solver::ConjugateGradient {
+        preconditioner,
+        tolerance: 1e-8,
+        max_iterations: 10_000,
+        warm_start: true,
+    };
+    [
+        cg(Preconditioner::None),
+        cg(Preconditioner::Jacobi),
+        cg(Preconditioner::IncompleteCholesky),
+        cg(Preconditioner::Multigrid),
+        Solver::Direct,
+    ]
 }
