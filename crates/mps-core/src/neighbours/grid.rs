@@ -1,6 +1,7 @@
 //! Cell-linked-list neighbour search.
 //!
-//! Space is cut into cubic cells of edge `radius/3` over the bounding box of the active particles;
+//! Space is cut into cubic cells of edge `radius/3` over the bounding box of the active particles
+//! (with a skin per particle, `radius` is the largest pair's);
 //! particles are counting-sorted by cell (ascending index within a cell) with a copy of their
 //! positions in that order. For each particle the 7^D surrounding cells are scanned (as 7^(D−1)
 //! contiguous runs along the last axis), the hits sorted ascending, and written in fixed-size chunks
@@ -28,6 +29,7 @@ pub struct CellGrid<const D: usize> {
     cell_start: Vec<u32>,
     sorted: Vec<u32>,
     sorted_position: Vec<Vector<D>>,
+    sorted_skin: Vec<f64>,
 }
 
 impl<const D: usize> Default for CellGrid<D> {
@@ -37,6 +39,7 @@ impl<const D: usize> Default for CellGrid<D> {
             cell_start: Vec::new(),
             sorted: Vec::new(),
             sorted_position: Vec::new(),
+            sorted_skin: Vec::new(),
         }
     }
 }
@@ -56,6 +59,48 @@ impl<const D: usize> CellGrid<D> {
         active: &[bool],
         radius: f64,
         out: &mut NeighbourList,
+    ) {
+        let cutoff = Cutoff::new(radius);
+        self.search_by(positions, active, radius, None, out, |_, _, d2, _| {
+            cutoff.contains(d2)
+        });
+    }
+
+    /// Fills `out` with the pairs of active particles closer than `cutoff + (skin[i] + skin[j])/2`
+    /// (the candidates of a neighbour list with a skin per particle). Squared distances are
+    /// compared with the squared radius enlarged by 10⁻¹² of itself, so rounding can only add a
+    /// pair at the boundary, never drop one.
+    pub fn search_with_skin(
+        &mut self,
+        positions: &[Vector<D>],
+        active: &[bool],
+        cutoff: f64,
+        skin: &[f64],
+        out: &mut NeighbourList,
+    ) {
+        let largest = skin
+            .iter()
+            .zip(active)
+            .filter(|(_, &a)| a)
+            .fold(0.0f64, |m, (&s, _)| m.max(s));
+        let within = |i: usize, k: usize, d2: f64, sorted_skin: &[f64]| {
+            let r = cutoff + 0.5 * (skin[i] + sorted_skin[k]);
+            d2 < r * r * (1.0 + 1e-12)
+        };
+        self.search_by(positions, active, cutoff + largest, Some(skin), out, within);
+    }
+
+    /// The search over cells of `radius/SPAN`: `within(i, k, d², sorted_skin)` tells whether
+    /// candidate `k` (in cell order) at squared distance `d²` is a neighbour of `i`; `sorted_skin`
+    /// is `skin` in cell order (empty without).
+    fn search_by(
+        &mut self,
+        positions: &[Vector<D>],
+        active: &[bool],
+        radius: f64,
+        skin: Option<&[f64]>,
+        out: &mut NeighbourList,
+        within: impl Fn(usize, usize, f64, &[f64]) -> bool + Sync,
     ) {
         assert_eq!(positions.len(), active.len());
         assert!(
@@ -113,15 +158,20 @@ impl<const D: usize> CellGrid<D> {
         self.sorted_position.clear();
         self.sorted_position
             .extend(self.sorted.iter().map(|&j| positions[j as usize]));
+        self.sorted_skin.clear();
+        if let Some(skin) = skin {
+            self.sorted_skin
+                .extend(self.sorted.iter().map(|&j| skin[j as usize]));
+        }
 
         // Neighbour rows, in parallel chunks. Along the last axis the 2·SPAN + 1 adjacent cells are
         // contiguous in `sorted`, so each row scans (2·SPAN + 1)^(D−1) slices.
-        let (cell_start, sorted, sorted_position) = (
+        let (cell_start, sorted, sorted_position, sorted_skin) = (
             self.cell_start.as_slice(),
             self.sorted.as_slice(),
             self.sorted_position.as_slice(),
+            self.sorted_skin.as_slice(),
         );
-        let cutoff = Cutoff::new(radius);
         out.rows.build(n, |i, indices| {
             if !active[i] {
                 return;
@@ -149,13 +199,11 @@ impl<const D: usize> CellGrid<D> {
             let row = &mut indices[row_start..];
             let mut kept = 0;
             for &(first, last) in &runs[..run_count] {
-                for (&j, p) in sorted[first..last]
-                    .iter()
-                    .zip(&sorted_position[first..last])
-                {
+                for k in first..last {
+                    let j = sorted[k];
                     row[kept] = j;
-                    kept +=
-                        usize::from(cutoff.contains((p - x).norm_squared()) & (j as usize != i));
+                    let d2 = (sorted_position[k] - x).norm_squared();
+                    kept += usize::from(within(i, k, d2, sorted_skin) & (j as usize != i));
                 }
             }
             row[..kept].sort_unstable();
@@ -201,6 +249,31 @@ mod tests {
         assert_eq!(list, brute_force(&positions, &active, radius));
     }
 
+    /// `search_with_skin` against every pair tested directly (`d < cutoff + (s_i + s_j)/2`; the
+    /// skins, positive multiples of 0.0071, put no pair of the 0.7 lattice within the search's 10⁻¹²
+    /// margin).
+    fn check_skin<const D: usize>(points: Vec<[f64; D]>, active: Vec<bool>, skin: Vec<f64>) {
+        let positions: Vec<Vector<D>> = points.iter().map(|p| Vector::from(*p)).collect();
+        let cutoff = 1.4;
+        let mut list = NeighbourList::default();
+        CellGrid::new().search_with_skin(&positions, &active, cutoff, &skin, &mut list);
+        let rows: Vec<Vec<u32>> = (0..positions.len())
+            .map(|i| {
+                (0..positions.len())
+                    .filter(|&j| {
+                        active[i]
+                            && active[j]
+                            && j != i
+                            && (positions[j] - positions[i]).norm()
+                                < cutoff + 0.5 * (skin[i] + skin[j])
+                    })
+                    .map(|j| j as u32)
+                    .collect()
+            })
+            .collect();
+        assert_eq!(list, NeighbourList::from_rows(&rows));
+    }
+
     /// Points on a lattice of spacing 1 jittered by ±eps, so many distances sit at r_e ± ε.
     fn near_radius_points<const D: usize>() -> impl Strategy<Value = Vec<[f64; D]>> {
         prop::collection::vec(
@@ -223,14 +296,22 @@ mod tests {
             let active: Vec<bool> = (0..points.len()).map(|i| (i as u64 * 7 + seed) % 11 != 0).collect();
             // 2.1 and 1.4 are multiples of the 0.7 lattice: many pairs sit at r_e ± 1e-9.
             check(points.clone(), active.clone(), 2.1);
-            check(points, active, 1.4);
+            check(points.clone(), active.clone(), 1.4);
+            let skin = (0..points.len() as u64)
+                .map(|i| ((i * 37 + seed) % 101 + 1) as f64 * 0.0071)
+                .collect();
+            check_skin(points, active, skin);
         }
 
         #[test]
         fn grid_neighbours_equal_brute_force_3d(points in near_radius_points::<3>(), seed in 0u64..1000) {
             let active: Vec<bool> = (0..points.len()).map(|i| (i as u64 * 5 + seed) % 13 != 0).collect();
             check(points.clone(), active.clone(), 2.1);
-            check(points, active, 1.4);
+            check(points.clone(), active.clone(), 1.4);
+            let skin = (0..points.len() as u64)
+                .map(|i| ((i * 37 + seed) % 101 + 1) as f64 * 0.0071)
+                .collect();
+            check_skin(points, active, skin);
         }
     }
 

@@ -49,17 +49,21 @@ pub fn step<const D: usize>(
     profile: &mut StageProfile,
 ) -> Result<StepReport, SolveError> {
     let (p, s, w) = (parameters, particles, work);
-    let (radius, skin) = (p.laplacian.radius, stages::skin(p, s, dt));
-    profile.time(Stage::Neighbours, || w.neighbours.refresh(s, radius, skin));
+    let radius = p.laplacian.radius;
+    profile.time(Stage::Neighbours, || {
+        w.neighbours.refresh(s, radius, stages::skin(p, s, dt))
+    });
     profile.time(Stage::Explicit, || {
         stages::explicit_acceleration(p, s, w);
         stages::predict(s, &w.acceleration, dt);
     });
-    profile.time(Stage::Neighbours, || w.neighbours.refresh(s, radius, skin));
+    profile.time(Stage::Neighbours, || {
+        w.neighbours.refresh(s, radius, stages::skin(p, s, dt))
+    });
     profile.time(Stage::Collision, || stages::collide(p, s, w, dt));
     profile.time(Stage::Neighbours, || {
         w.neighbours
-            .refresh_exact(s, radius, stages::short_radius(p), skin)
+            .refresh_exact(s, radius, stages::short_radius(p), stages::skin(p, s, dt))
     });
     profile.time(Stage::NumberDensity, || stages::number_density(p, s, w));
     profile.time(Stage::BoundaryConditions, || {

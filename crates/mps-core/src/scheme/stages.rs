@@ -8,14 +8,31 @@ use crate::particles::{ParticleKind, Particles, Vector};
 use crate::pressure::{self, PressureGradient, SolveError, SolveReport};
 use rayon::prelude::*;
 
-/// The skin of the neighbour list. The list stays valid while every particle has moved at most half
-/// the skin, here the distance the fastest particle covers in one step at its speed (plus one step
-/// of gravity) plus 0.05 l0: one search serves the three uses within a step (explicit stage at rⁿ,
-/// collision and pressure stages at r*). A skin for two steps (tried: 4 v Δt + 0.2 l0) makes every
-/// stage filter a list with twice the pairs and was 9 % slower on the thesis case.
-pub(super) fn skin<const D: usize>(p: &SchemeParameters<D>, s: &Particles<D>, dt: f64) -> f64 {
-    let speed = crate::measures::max_fluid_speed(s) + p.gravity.norm() * dt;
-    2.0 * speed * dt + 0.1 * p.spacing
+/// Steps of travel at its current speed that each particle's neighbour-list skin allows for.
+const SKIN_STEPS: f64 = 3.0;
+/// The part of each fluid particle's skin that does not depend on its speed, in l0.
+const SKIN_MARGIN: f64 = 0.3;
+
+/// The skin of each particle in the neighbour list ([`super::VerletList`]): for fluid,
+/// `2 · SKIN_STEPS · (|u_i| + |g| Δt) Δt + SKIN_MARGIN · l0`, the list being rebuilt once a particle
+/// has moved more than half its own skin; 0 for walls and dummies, which never move. Each particle's
+/// own speed, not the fastest one's, keeps the list short where the flow is slow: on the thesis case
+/// it holds 69 000 pairs on average and is rebuilt 538 times in 2000 steps, against 77 500 pairs and
+/// 1005 searches with one skin of `2 v_max Δt + 0.1 l0` for all (the neighbour, explicit and
+/// collision stages 1.65–1.87 s against 2.06–2.12 s; `docs/performance.md`).
+pub(super) fn skin<'a, const D: usize>(
+    p: &'a SchemeParameters<D>,
+    s: &'a Particles<D>,
+    dt: f64,
+) -> impl Fn(usize) -> f64 + Sync + 'a {
+    let gravity = p.gravity.norm() * dt;
+    move |i| {
+        if s.kind[i] == ParticleKind::Fluid {
+            2.0 * SKIN_STEPS * (s.velocity[i].norm() + gravity) * dt + SKIN_MARGIN * p.spacing
+        } else {
+            0.0
+        }
+    }
 }
 
 /// The radius of [`super::VerletList::short`]: the larger of the number-density and gradient radii

@@ -1,11 +1,13 @@
 //! A neighbour list with a skin (a Verlet list), reused while no particle has moved far enough to
 //! change the pairs within the cutoff.
 //!
-//! The list holds every pair closer than `cutoff + skin` at the positions where it was built. While
-//! every particle has moved at most `skin/2` from there, every pair now closer than `cutoff` is in it
-//! (the distance changed by at most `skin`), so stages that recompute distances and filter by their
-//! radius see exactly the pairs a fresh search would give, in the same ascending order. The list is
-//! also rebuilt when a particle has become a ghost.
+//! Each particle `i` has its own skin `s_i`, fixed when the list is built; the list holds every pair
+//! closer than `cutoff + (s_i + s_j)/2` at the positions where it was built. While every particle
+//! has moved at most `s_i/2` from there, every pair now closer than `cutoff` is in it (the distance
+//! changed by at most `(s_i + s_j)/2`), so stages that recompute distances and filter by their
+//! radius see exactly the pairs a fresh search would give, in the same ascending order
+//! (`filtered_lists_equal_a_fresh_search_along_a_trajectory`). The list is also rebuilt when a
+//! particle has become a ghost.
 
 use crate::neighbours::{extend_where, CellGrid, Cutoff, NeighbourList};
 use crate::particles::{Particles, Vector};
@@ -20,45 +22,54 @@ pub struct VerletList<const D: usize> {
     /// The pairs of [`VerletList::exact`] closer than its shorter cutoff (number density and
     /// gradient), for the stages that need only those.
     pub short: NeighbourList,
-    /// The pairs (within `cutoff + skin` at `reference`).
+    /// The pairs (within `cutoff + (s_i + s_j)/2` at `reference`).
     pub list: NeighbourList,
     grid: CellGrid<D>,
     active: Vec<bool>,
     reference: Vec<Vector<D>>,
     cutoff: f64,
-    skin: f64,
+    /// Each particle's skin at the last search.
+    skin: Vec<f64>,
     active_count: usize,
     /// Number of searches performed.
     pub builds: u64,
 }
 
 impl<const D: usize> VerletList<D> {
-    /// Makes the list valid for the current positions and `cutoff`, searching anew with `skin` only
-    /// when the old list may miss a pair.
-    pub fn refresh(&mut self, particles: &Particles<D>, cutoff: f64, skin: f64) {
+    /// Makes the list valid for the current positions and `cutoff`, searching anew only when the
+    /// old list may miss a pair, then with the skin `skin(i)` of each particle.
+    pub fn refresh(
+        &mut self,
+        particles: &Particles<D>,
+        cutoff: f64,
+        skin: impl Fn(usize) -> f64 + Sync,
+    ) {
         let active_count = particles.kind.iter().filter(|k| k.is_active()).count();
         if self.cutoff == cutoff
             && self.active_count == active_count
             && self.reference.len() == particles.len()
         {
-            let moved = reduce::max(particles.len(), |i| {
-                (particles.position[i] - self.reference[i]).norm()
+            let excess = reduce::max(particles.len(), |i| {
+                2.0 * (particles.position[i] - self.reference[i]).norm() - self.skin[i]
             });
-            if 2.0 * moved <= self.skin {
+            if excess <= 0.0 {
                 return;
             }
         }
         self.active.clear();
         self.active
             .extend(particles.kind.iter().map(|k| k.is_active()));
-        self.grid.search(
+        self.skin.clear();
+        self.skin.extend((0..particles.len()).map(&skin));
+        self.grid.search_with_skin(
             &particles.position,
             &self.active,
-            cutoff + skin,
+            cutoff,
+            &self.skin,
             &mut self.list,
         );
         self.reference.clone_from(&particles.position);
-        (self.cutoff, self.skin, self.active_count) = (cutoff, skin, active_count);
+        (self.cutoff, self.active_count) = (cutoff, active_count);
         self.builds += 1;
     }
 
@@ -70,7 +81,7 @@ impl<const D: usize> VerletList<D> {
         particles: &Particles<D>,
         cutoff: f64,
         short_cutoff: f64,
-        skin: f64,
+        skin: impl Fn(usize) -> f64 + Sync,
     ) {
         assert!(short_cutoff <= cutoff, "the short cutoff is the smaller");
         self.refresh(particles, cutoff, skin);
@@ -85,5 +96,81 @@ impl<const D: usize> VerletList<D> {
         };
         filter(&self.list, &mut self.exact, cutoff);
         filter(&self.exact, &mut self.short, short_cutoff);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::brute_force;
+    use crate::particles::ParticleKind;
+
+    /// Fluid on a jittered lattice above a row of walls, moved step by step at random, changing
+    /// velocities (every seventh step 20 times as far, beyond every skin; one particle turned into a
+    /// ghost on the way): after every refresh the filtered lists equal a brute-force search of the
+    /// current positions, the list being reused on most steps and rebuilt on some.
+    #[test]
+    fn filtered_lists_equal_a_fresh_search_along_a_trajectory() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut random = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let (l0, dt) = (0.01, 1e-3);
+        let (mut position, mut kind) = (Vec::new(), Vec::new());
+        for row in 0..16 {
+            for column in 0..16 {
+                let jitter = Vector::<2>::new(random(), random()) * (0.1 * l0);
+                position.push(Vector::<2>::new(f64::from(column), f64::from(row)) * l0 + jitter);
+                kind.push(if row == 0 {
+                    ParticleKind::Wall
+                } else {
+                    ParticleKind::Fluid
+                });
+            }
+        }
+        let mut particles = Particles::new(position, kind);
+        let mut verlet = VerletList::<2>::default();
+        for step in 0..80 {
+            let stretch = if step % 7 == 6 { 20.0 } else { 1.0 };
+            for i in 0..particles.len() {
+                if particles.kind[i] == ParticleKind::Fluid {
+                    let kick = Vector::<2>::new(random(), random()) * 0.5;
+                    particles.velocity[i] += kick;
+                    let u = particles.velocity[i];
+                    particles.position[i] += u * dt * stretch;
+                }
+            }
+            if step == 40 {
+                particles.kind[100] = ParticleKind::Ghost;
+            }
+            let s = &particles;
+            let skin = |i: usize| {
+                if s.kind[i] == ParticleKind::Fluid {
+                    6.0 * s.velocity[i].norm() * dt + 0.3 * l0
+                } else {
+                    0.0
+                }
+            };
+            verlet.refresh_exact(s, 3.1 * l0, 2.1 * l0, skin);
+            let active: Vec<bool> = s.kind.iter().map(|k| k.is_active()).collect();
+            assert_eq!(
+                verlet.exact,
+                brute_force(&s.position, &active, 3.1 * l0),
+                "step {step}"
+            );
+            assert_eq!(
+                verlet.short,
+                brute_force(&s.position, &active, 2.1 * l0),
+                "step {step}"
+            );
+        }
+        assert!(
+            (12..60).contains(&verlet.builds),
+            "{} searches in 80 steps",
+            verlet.builds
+        );
     }
 }
