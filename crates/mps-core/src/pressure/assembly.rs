@@ -14,7 +14,7 @@
 //! arrays, which are reused from step to step.
 
 use crate::free_surface::PressureRole;
-use crate::neighbours::{Cutoff, NeighbourList};
+use crate::neighbours::NeighbourList;
 use crate::operators::Kernel;
 use crate::particles::Vector;
 use rayon::prelude::*;
@@ -78,9 +78,11 @@ impl PressureSystem {
         SparseRowMatRef::new(symbolic, &self.values)
     }
 
-    /// Assembles the system for the current positions. `neighbours` must cover the Laplacian
-    /// radius; `connected` comes from [`crate::free_surface::connect_to_surface`]; `source` holds
-    /// `b_i` for every particle.
+    /// Assembles the system for the current positions. `neighbours` holds exactly the pairs within
+    /// the Laplacian radius at these positions, as [`crate::neighbours::CellGrid::search`] and
+    /// [`crate::scheme::VerletList::exact`] give them (pairs beyond it, such as a Verlet list's
+    /// skin holds, would enter the rows; debug builds assert against it); `connected` comes from
+    /// [`crate::free_surface::connect_to_surface`]; `source` holds `b_i` for every particle.
     #[allow(clippy::too_many_arguments)]
     pub fn assemble<const D: usize>(
         &mut self,
@@ -122,10 +124,9 @@ impl PressureSystem {
         let (particle_of, unknown_of) = (&self.particle_of, &self.unknown_of);
         let radius = c.kernel.radius;
         let distance = |i: usize, j: usize| (position[j] - position[i]).norm_squared().sqrt();
-        // Pass 1: row lengths (the diagonal plus the inner neighbours), then row offsets; counted
-        // without a branch per pair (roles and distances do not follow a pattern a branch
-        // predictor learns).
-        let cutoff = Cutoff::new(radius);
+        // Pass 1: row lengths (the diagonal plus the inner neighbours: every listed pair is within
+        // the radius), then row offsets; counted without a branch per pair (roles do not follow a
+        // pattern a branch predictor learns).
         self.row_len.clear();
         self.row_len.resize(particle_of.len(), 0);
         self.row_len
@@ -136,11 +137,7 @@ impl PressureSystem {
                 *len = 1 + neighbours
                     .of(i)
                     .iter()
-                    .map(|&j| {
-                        let j = j as usize;
-                        let close = cutoff.contains((position[j] - position[i]).norm_squared());
-                        u32::from((role[j] == PressureRole::Inner) & close)
-                    })
+                    .map(|&j| u32::from(role[j as usize] == PressureRole::Inner))
                     .sum::<u32>();
             });
         self.row_ptr.clear();
@@ -165,9 +162,7 @@ impl PressureSystem {
                         continue;
                     }
                     let r = distance(i, j);
-                    if r >= radius {
-                        continue;
-                    }
+                    debug_assert!(r < radius, "pair ({i}, {j}) beyond the Laplacian radius");
                     let coefficient = a * c.kernel.weight(r) / c.density;
                     if role[j] == PressureRole::Inner {
                         if j > i && diagonal_at.is_none() {
