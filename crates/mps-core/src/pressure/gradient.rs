@@ -23,16 +23,17 @@ pub fn minimum_pressure<const D: usize>(
         if !kind[i].has_pressure() {
             return;
         }
-        *p_min = pressure[i];
+        // Without branches on the tests (their outcomes follow no pattern a branch predictor
+        // learns): each neighbour's pressure is selected or not.
+        let mut lowest = pressure[i];
         for &j in neighbours.of(i) {
             let j = j as usize;
-            if kind[j].has_pressure()
-                && cutoff.contains((position[j] - position[i]).norm_squared())
-                && *p_min > pressure[j]
-            {
-                *p_min = pressure[j];
-            }
+            let take = kind[j].has_pressure()
+                & cutoff.contains((position[j] - position[i]).norm_squared())
+                & (lowest > pressure[j]);
+            lowest = if take { pressure[j] } else { lowest };
         }
+        *p_min = lowest;
     });
 }
 
