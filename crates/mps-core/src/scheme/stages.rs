@@ -24,7 +24,7 @@ pub(super) fn skin<'a, const D: usize>(
     p: &'a SchemeParameters<D>,
     s: &'a Particles<D>,
     dt: f64,
-) -> impl Fn(usize) -> f64 + Sync + 'a {
+) -> impl Fn(usize) -> f64 + 'a {
     let gravity = p.gravity.norm() * dt;
     move |i| {
         if s.kind[i] == ParticleKind::Fluid {

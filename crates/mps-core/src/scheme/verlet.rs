@@ -38,12 +38,7 @@ pub struct VerletList<const D: usize> {
 impl<const D: usize> VerletList<D> {
     /// Makes the list valid for the current positions and `cutoff`, searching anew only when the
     /// old list may miss a pair, then with the skin `skin(i)` of each particle.
-    pub fn refresh(
-        &mut self,
-        particles: &Particles<D>,
-        cutoff: f64,
-        skin: impl Fn(usize) -> f64 + Sync,
-    ) {
+    pub fn refresh(&mut self, particles: &Particles<D>, cutoff: f64, skin: impl Fn(usize) -> f64) {
         let active_count = particles.kind.iter().filter(|k| k.is_active()).count();
         if self.cutoff == cutoff
             && self.active_count == active_count
@@ -81,7 +76,7 @@ impl<const D: usize> VerletList<D> {
         particles: &Particles<D>,
         cutoff: f64,
         short_cutoff: f64,
-        skin: impl Fn(usize) -> f64 + Sync,
+        skin: impl Fn(usize) -> f64,
     ) {
         assert!(short_cutoff <= cutoff, "the short cutoff is the smaller");
         self.refresh(particles, cutoff, skin);
