@@ -94,8 +94,8 @@ fn bench_simulation<const D: usize>(
         }
     });
     let id = |name: &str| BenchmarkId::new(name, format!("{label}/threads={threads}"));
-    let p = sim.parameters.clone();
-    let particles = sim.particles.clone();
+    let p = sim.parameters().clone();
+    let particles = sim.particles().clone();
     let active: Vec<bool> = particles.kind.iter().map(|k| k.is_active()).collect();
     let mut group = c.benchmark_group("mps");
     group
@@ -213,7 +213,7 @@ fn benches(c: &mut Criterion) {
         for threads in thread_counts() {
             let mut simulation = DynSimulation::from_case(&case);
             with_simulation!(&mut simulation, sim => {
-                let label = format!("{dimension}d-N={}", sim.particles.len());
+                let label = format!("{dimension}d-N={}", sim.particles().len());
                 bench_simulation(c, sim, &label, threads);
             });
         }

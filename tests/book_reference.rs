@@ -1,4 +1,4 @@
-//! The `book` preset reproduces the reference program (`../shared/validation/
+//! The `book` preset reproduces the reference program (`tests/data/
 //! book_program_l0025_first20steps.csv`, the book's mps.c at its defaults) stage for stage.
 
 mod common;
@@ -51,25 +51,25 @@ fn compare(
     initial: &[(i64, i64)],
     reference: &HashMap<(i64, i64), Reference>,
 ) -> (f64, f64, f64) {
-    assert_eq!(reference.len(), sim.particles.len());
+    assert_eq!(reference.len(), sim.particles().len());
     let max_pressure = reference.values().map(|r| r.pressure).fold(0.0, f64::max);
     let (mut position_error, mut pressure_error) = (0.0f64, 0.0f64);
     for (i, key) in initial.iter().enumerate() {
         let r = &reference[key];
         assert_eq!(
             r.kind,
-            sim.particles.kind[i].code(),
+            sim.particles().kind[i].code(),
             "kind of particle at lattice {key:?}"
         );
-        if sim.particles.kind[i] == ParticleKind::Fluid {
-            let p = sim.particles.position[i];
+        if sim.particles().kind[i] == ParticleKind::Fluid {
+            let p = sim.particles().position[i];
             position_error = position_error.max(
                 (p[0] - r.position[0])
                     .abs()
                     .max((p[1] - r.position[1]).abs()),
             );
         }
-        pressure_error = pressure_error.max((sim.particles.pressure[i] - r.pressure).abs());
+        pressure_error = pressure_error.max((sim.particles().pressure[i] - r.pressure).abs());
     }
     (position_error, pressure_error, max_pressure)
 }
@@ -85,7 +85,7 @@ fn book_preset_reproduces_the_reference_program_after_1_and_20_steps() {
     };
     let reference = reference();
     let mut sim = Simulation::<2>::from_case(&case);
-    let initial: Vec<(i64, i64)> = sim.particles.position.iter().map(lattice_key).collect();
+    let initial: Vec<(i64, i64)> = sim.particles().position.iter().map(lattice_key).collect();
     for step in 1..=20u32 {
         sim.step().unwrap();
         let (dx, dp, p_max) = compare(&sim, &initial, &reference[&step]);

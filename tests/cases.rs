@@ -27,7 +27,7 @@ fn every_shipped_case_parses_and_runs_three_steps() {
             for _ in 0..3 {
                 sim.step().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             }
-            assert!(sim.time > 0.0);
+            assert!(sim.time() > 0.0);
         });
     }
 }
@@ -138,7 +138,7 @@ fn run_summary_names_the_solver_and_times_the_output() {
             threads: Some(1),
             output: Some(out.join("frames")),
             max_steps: Some(3),
-            progress: false,
+            ..Default::default()
         };
         mps_cli::run(&path, &options).unwrap()
     };
@@ -317,5 +317,59 @@ fn failing_run_exits_with_1_and_keeps_the_frames_it_wrote() {
     let pvd = std::fs::read_to_string(out.join("bad.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 1);
     assert!(out.join("bad_000000.vtu").exists());
+    assert!(out.join("bad_failed.vtu").exists(), "the diagnostic frame");
+    assert!(!pvd.contains("bad_failed.vtu"), "not listed in the series");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+#[should_panic(expected = "outside the repository")]
+fn test_data_outside_the_repository_is_refused() {
+    common::validation_file("../../..");
+}
+
+#[test]
+fn a_blown_up_run_fails_with_a_diagnostic_frame() {
+    // The thesis case with Δt × 10: the runaway guard stops it at 3·sqrt(2 g H₀) = 9.39 m/s.
+    let dir = scratch_dir("blowup");
+    let out = dir.join("out");
+    let text = std::fs::read_to_string(common::root().join("cases/dam_break_2d.toml"))
+        .unwrap()
+        .replace("dt = 0.001", "dt = 0.01")
+        .replace("interval = 20", "interval = 2");
+    let path = write_case(&dir, &text);
+    let args = [path.to_str().unwrap(), "--output", out.to_str().unwrap()];
+    assert_eq!(cli(&args), 1);
+    let message = format!(
+        "{:#}",
+        mps_cli::run(
+            &path,
+            &mps_cli::RunOptions {
+                output: Some(out.clone()),
+                ..Default::default()
+            }
+        )
+        .unwrap_err()
+    );
+    assert!(
+        message.contains("blown up") && message.contains("guard.max_speed = 9.391"),
+        "{message}"
+    );
+    let pvd = std::fs::read_to_string(out.join("bad.pvd")).unwrap();
+    let listed = pvd.matches("<DataSet").count();
+    assert!(listed >= 2, "{pvd}");
+    for k in 0..listed {
+        let frame = std::fs::read_to_string(out.join(format!("bad_{k:06}.vtu"))).unwrap();
+        assert!(
+            frame.trim_end().ends_with("</VTKFile>"),
+            "frame {k} complete"
+        );
+    }
+    assert!(out.join("bad_failed.vtu").exists());
+    assert!(!pvd.contains("failed"));
+    // --keep-going runs past the guard (here for a few steps beyond the trip).
+    let mut keep = args.to_vec();
+    keep.extend(["--keep-going", "--max-steps", "12"]);
+    assert_eq!(cli(&keep), 0);
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -21,19 +21,24 @@ fn default_scheme_runs_the_thesis_case_to_two_seconds_without_blow_up_or_lodged_
     let tank = case.tanks[0].clone();
     let l0 = case.spacing;
     let mut sim = Simulation::<2>::from_case(&case);
-    let mut inside_for = vec![0u32; sim.particles.len()];
+    let mut inside_for = vec![0u32; sim.particles().len()];
     // Steps since each particle's centre was last above the walls' top.
-    let mut below_top_for = vec![u32::MAX; sim.particles.len()];
-    let mut previous = sim.particles.position.clone();
+    let mut below_top_for = vec![u32::MAX; sim.particles().len()];
+    let mut previous = sim.particles().position.clone();
     let energy = |sim: &Simulation<2>| {
-        mechanical_energy(&sim.particles, case.density, l0, &sim.parameters.gravity)
+        mechanical_energy(
+            &sim.particles(),
+            case.density,
+            l0,
+            &sim.parameters().gravity,
+        )
     };
     let mut last_energy = energy(&sim);
     while !sim.finished() {
-        previous.clone_from(&sim.particles.position);
+        previous.clone_from(&sim.particles().position);
         let report = sim.step().unwrap_or_else(|e| panic!("{e}"));
-        let t = sim.time;
-        if sim.statistics.steps % 50 == 0 {
+        let t = sim.time();
+        if sim.statistics().steps % 50 == 0 {
             // Mechanical energy may only fall (up to 1 % noise per 0.05 s).
             let e = energy(&sim);
             assert!(
@@ -42,21 +47,21 @@ fn default_scheme_runs_the_thesis_case_to_two_seconds_without_blow_up_or_lodged_
             );
             last_energy = e;
         }
-        let speed = max_fluid_speed(&sim.particles);
+        let speed = max_fluid_speed(&sim.particles());
         assert!(
             speed <= speed_limit(),
             "t = {t:.3} s: fluid speed {speed:.2} m/s over {:.2}",
             speed_limit()
         );
-        for i in 0..sim.particles.len() {
-            match sim.particles.kind[i] {
+        for i in 0..sim.particles().len() {
+            match sim.particles().kind[i] {
                 ParticleKind::Fluid => {
-                    below_top_for[i] = if sim.particles.position[i][1] > tank.max[1] {
+                    below_top_for[i] = if sim.particles().position[i][1] > tank.max[1] {
                         0
                     } else {
                         below_top_for[i].saturating_add(1)
                     };
-                    let inside = tank.is_inside_wall(&sim.particles.position[i], l0);
+                    let inside = tank.is_inside_wall(&sim.particles().position[i], l0);
                     inside_for[i] = if inside { inside_for[i] + 1 } else { 0 };
                     assert!(
                         inside_for[i] <= 10,
@@ -65,7 +70,7 @@ fn default_scheme_runs_the_thesis_case_to_two_seconds_without_blow_up_or_lodged_
                     );
                 }
                 ParticleKind::Ghost
-                    if report.new_ghosts > 0 && previous[i] != sim.particles.position[i] =>
+                    if report.new_ghosts > 0 && previous[i] != sim.particles().position[i] =>
                 {
                     // Turned ghost in this step: it must have left over a wall top, i.e. have been
                     // above the walls' top within its last 10 steps and not be inside a wall. (The
@@ -83,8 +88,8 @@ fn default_scheme_runs_the_thesis_case_to_two_seconds_without_blow_up_or_lodged_
             }
         }
     }
-    assert_eq!(sim.statistics.steps, 2000);
-    eprintln!("ghosts: {}", sim.statistics.ghosts);
+    assert_eq!(sim.statistics().steps, 2000);
+    eprintln!("ghosts: {}", sim.statistics().ghosts);
 }
 
 /// Front, column height and kinetic energy every 10 steps (0.01 s) up to 1.2 s, and the onset of
@@ -99,27 +104,32 @@ fn history(preset: Preset) -> (Vec<[f64; 3]>, f64) {
     let rows = case.tanks[0].inner_wall_rows(l0);
     let mut sim = Simulation::<2>::from_case(&case);
     let energy = |sim: &Simulation<2>| {
-        mechanical_energy(&sim.particles, case.density, l0, &sim.parameters.gravity)
+        mechanical_energy(
+            &sim.particles(),
+            case.density,
+            l0,
+            &sim.parameters().gravity,
+        )
     };
     let (mut samples, mut last_energy, mut energy_rise) = (Vec::new(), energy(&sim), 1.2f64);
     let mut speed_onset = 1.2f64;
     while !sim.finished() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
-        let p = &sim.particles;
+        let p = &sim.particles();
         if max_fluid_speed(p) > speed_limit() && speed_onset == 1.2 {
-            speed_onset = sim.time;
+            speed_onset = sim.time();
         }
-        if sim.statistics.steps % 10 == 0 {
+        if sim.statistics().steps % 10 == 0 {
             samples.push([
                 front_position(p, 2.1 * l0, rows[0].0),
                 column_height(p, 2.1 * l0, l0, rows[0].0, rows[1].0),
                 kinetic_energy(p, case.density, l0),
             ]);
         }
-        if sim.statistics.steps % 50 == 0 {
+        if sim.statistics().steps % 50 == 0 {
             let e = energy(&sim);
             if e > 1.01 * last_energy && energy_rise == 1.2 {
-                energy_rise = sim.time - 0.05;
+                energy_rise = sim.time() - 0.05;
             }
             last_energy = e;
         }

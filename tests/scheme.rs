@@ -24,7 +24,7 @@ fn ppe_check(case: &Case, min_unknowns: usize) {
     for _ in 0..30 {
         sim.step().unwrap();
     }
-    let system = &sim.workspace.system;
+    let system = &sim.workspace().system;
     assert!(
         system.len() > min_unknowns,
         "{} unknowns at step 30",
@@ -92,7 +92,7 @@ fn multigrid_cg_matches_cholesky_with_five_levels() {
     for _ in 0..5 {
         sim.step().unwrap();
     }
-    let system = &sim.workspace.system;
+    let system = &sim.workspace().system;
     assert!(system.len() > 20_000, "{} unknowns", system.len());
     let mut workspace = SolverWorkspace::default();
     let (mut direct, mut iterative) = (Vec::new(), Vec::new());
@@ -123,7 +123,7 @@ fn state_after(case: &Case, steps: usize, threads: usize) -> Vec<u64> {
         for _ in 0..steps {
             sim.step().unwrap();
         }
-        let p = &sim.particles;
+        let p = &sim.particles();
         let mut bits = Vec::new();
         for i in 0..p.len() {
             bits.extend(
@@ -193,18 +193,18 @@ fn hydrostatic<const D: usize>(case: Case, settle: f64) -> (f64, f64, f64, f64) 
     let l0 = case.spacing;
     let mut sim = Simulation::<D>::from_case(&case);
     let fluid_y = |sim: &Simulation<D>| -> Vec<f64> {
-        (0..sim.particles.len())
-            .filter(|&i| sim.particles.kind[i] == ParticleKind::Fluid)
-            .map(|i| sim.particles.position[i][1])
+        (0..sim.particles().len())
+            .filter(|&i| sim.particles().kind[i] == ParticleKind::Fluid)
+            .map(|i| sim.particles().position[i][1])
             .collect()
     };
     let ys = fluid_y(&sim);
     let bottom = ys.iter().copied().fold(f64::INFINITY, f64::min);
     let top = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let bottom_row: Vec<usize> = (0..sim.particles.len())
+    let bottom_row: Vec<usize> = (0..sim.particles().len())
         .filter(|&i| {
-            sim.particles.kind[i] == ParticleKind::Fluid
-                && (sim.particles.position[i][1] - bottom).abs() < 0.01 * l0
+            sim.particles().kind[i] == ParticleKind::Fluid
+                && (sim.particles().position[i][1] - bottom).abs() < 0.01 * l0
         })
         .collect();
     let h = top + 0.5 * l0 - bottom;
@@ -212,18 +212,18 @@ fn hydrostatic<const D: usize>(case: Case, settle: f64) -> (f64, f64, f64, f64) 
     let (mut sum, mut samples, mut max_speed) = (0.0, 0usize, 0.0f64);
     while !sim.finished() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
-        if sim.time >= settle {
-            max_speed = max_speed.max(max_fluid_speed(&sim.particles));
+        if sim.time() >= settle {
+            max_speed = max_speed.max(max_fluid_speed(&sim.particles()));
             sum += bottom_row
                 .iter()
-                .map(|&i| sim.particles.pressure[i])
+                .map(|&i| sim.particles().pressure[i])
                 .sum::<f64>()
                 / bottom_row.len() as f64;
             samples += 1;
         }
     }
     assert!(
-        sim.time - settle >= 0.5 - 1e-9,
+        sim.time() - settle >= 0.5 - 1e-9,
         "average over at least 0.5 s"
     );
     (

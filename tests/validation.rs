@@ -1,4 +1,4 @@
-//! Validation against Martin & Moyce (1952), n² = 2 (`../shared/validation/martin_moyce_1952_n2_front.csv`).
+//! Validation against Martin & Moyce (1952), n² = 2 (`tests/data/martin_moyce_1952_n2_front.csv`).
 //!
 //! Front rule: the largest x of a fluid particle with another fluid particle within 2.1 l0, measured
 //! from the inner wall row (see `mps_core::measures`). Time scaling T = t·sqrt(2g/a), Z = z/a.
@@ -19,12 +19,12 @@ fn simulated_front(case: &Case) -> Vec<(f64, f64)> {
     let x_wall = case.tanks[0].inner_wall_rows(l0)[0].0;
     let mut sim = Simulation::<2>::from_case(case);
     let scale = (2.0 * 9.8 / A).sqrt();
-    let mut curve = vec![(0.0, front_position(&sim.particles, 2.1 * l0, x_wall) / A)];
+    let mut curve = vec![(0.0, front_position(&sim.particles(), 2.1 * l0, x_wall) / A)];
     while !sim.finished() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
         curve.push((
-            sim.time * scale,
-            front_position(&sim.particles, 2.1 * l0, x_wall) / A,
+            sim.time() * scale,
+            front_position(&sim.particles(), 2.1 * l0, x_wall) / A,
         ));
     }
     curve

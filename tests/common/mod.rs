@@ -10,12 +10,21 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// `../shared/validation/<name>` beside the repository (override with `MPS_VALIDATION_DIR`).
+/// `tests/data/<name>` (provenance of each file: `tests/data/README.md`). Panics if the path
+/// resolves outside the repository, so that no test depends on files a clone does not have.
 pub fn validation_file(name: &str) -> PathBuf {
-    let dir = std::env::var_os("MPS_VALIDATION_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join("../shared/validation"));
-    dir.join(name)
+    let root = root().canonicalize().expect("repository root");
+    let path = root.join("tests/data").join(name);
+    let resolved = path
+        .canonicalize()
+        .unwrap_or_else(|e| panic!("test data {}: {e}", path.display()));
+    assert!(
+        resolved.starts_with(&root),
+        "test data {} resolves outside the repository ({})",
+        path.display(),
+        resolved.display()
+    );
+    resolved
 }
 
 /// Rows of a validation CSV (lines starting with `#` and the header row skipped).

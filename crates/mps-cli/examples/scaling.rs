@@ -53,21 +53,21 @@ fn main() {
         .expect("pool");
     pool.install(|| {
         let mut sim = Simulation::<2>::from_case(&case);
-        while sim.time < start - 1e-12 {
+        while sim.time() < start - 1e-12 {
             sim.step().unwrap_or_else(|e| panic!("{e}"));
         }
-        let (before, profile_before) = (sim.statistics, sim.profile);
+        let (before, profile_before) = (sim.statistics(), *sim.profile());
         let clock = Instant::now();
         for _ in 0..steps {
             sim.step().unwrap_or_else(|e| panic!("{e}"));
         }
         let seconds = clock.elapsed().as_secs_f64();
         let iterations =
-            (sim.statistics.total_iterations - before.total_iterations) as f64 / steps as f64;
+            (sim.statistics().total_iterations - before.total_iterations) as f64 / steps as f64;
         let stages: Vec<String> = Stage::ALL
             .iter()
             .map(|&stage| {
-                let ms = 1e3 * (sim.profile.seconds(stage) - profile_before.seconds(stage));
+                let ms = 1e3 * (sim.profile().seconds(stage) - profile_before.seconds(stage));
                 format!("{} {:.2}", stage.name(), ms / steps as f64)
             })
             .collect();
@@ -77,7 +77,7 @@ fn main() {
         );
         println!(
             "spacing {spacing} N {} ms_per_step {:.3} cg_per_step {:.1} peak_kib {} threads {}",
-            sim.particles.len(),
+            sim.particles().len(),
             1e3 * seconds / steps as f64,
             iterations,
             peak_rss_kib(),

@@ -51,6 +51,9 @@ struct RunArgs {
     /// Stop after this many steps.
     #[arg(long)]
     max_steps: Option<u64>,
+    /// Run past the runaway guard (a blown-up run then ends normally; see `[guard]`).
+    #[arg(long)]
+    keep_going: bool,
 }
 
 /// Parses `args` and runs; returns the process exit code.
@@ -94,6 +97,7 @@ fn run_command(args: RunArgs) -> (anyhow::Result<()>, bool) {
         output: args.output,
         max_steps: args.max_steps,
         progress: true,
+        keep_going: args.keep_going,
     };
     let result = run(&case, &options).map(|summary| eprintln!("{summary}"));
     (result, false)

@@ -1,6 +1,9 @@
 //! Progress display: an indicatif bar on a terminal, a plain line every 10 % otherwise.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use mps_core::run::{Observer, StopReason};
+use mps_core::scheme::StepReport;
+use mps_core::{RunError, Simulation};
 use std::io::IsTerminal;
 use std::time::Instant;
 
@@ -34,7 +37,7 @@ impl Progress {
         }
     }
 
-    pub(crate) fn update(&mut self, time: f64, step: u64, iterations: usize) {
+    fn update(&mut self, time: f64, step: u64, iterations: usize) {
         let fraction = (time / self.end_time).clamp(0.0, 1.0);
         // Formatted only when shown: a step allocates nothing here otherwise.
         let message = || {
@@ -60,9 +63,26 @@ impl Progress {
         }
     }
 
-    pub(crate) fn finish(&self) {
+    fn clear(&self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }
+    }
+}
+
+impl<const D: usize> Observer<D> for Progress {
+    fn after_step(&mut self, sim: &Simulation<D>, report: &StepReport) -> Result<(), RunError> {
+        self.update(sim.time(), sim.step_count(), report.solve.iterations);
+        Ok(())
+    }
+
+    fn finish(&mut self, _sim: &Simulation<D>, _reason: StopReason) -> Result<(), RunError> {
+        self.clear();
+        Ok(())
+    }
+
+    fn failed(&mut self, _sim: &Simulation<D>, _error: &RunError) -> Result<(), RunError> {
+        self.clear();
+        Ok(())
     }
 }

@@ -3,10 +3,12 @@
 use crate::progress::Progress;
 use anyhow::Context;
 use mps_core::case::Case;
-use mps_core::io::FrameWriter;
+use mps_core::io::{FrameOutput, FrameWriter};
 use mps_core::pressure::Solver;
+use mps_core::run::{RunControl, StopReason};
 use mps_core::scheme::{Stage, StageProfile};
 use mps_core::{with_simulation, DynSimulation, ParticleKind, Simulation};
+
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -22,11 +24,15 @@ pub struct RunOptions {
     pub max_steps: Option<u64>,
     /// Show progress on stderr.
     pub progress: bool,
+    /// Run past the runaway guard.
+    pub keep_going: bool,
 }
 
-/// What a finished run reports.
+/// What a run that ended without error reports.
 #[derive(Clone, Debug)]
 pub struct RunSummary {
+    /// Why it ended.
+    pub reason: StopReason,
     /// Wall-clock time of the run \[s\] (output included).
     pub wall_time: f64,
     /// Steps taken.
@@ -57,8 +63,11 @@ impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "finished: t = {:.6} s after {} steps in {:.3} s wall",
-            self.time, self.steps, self.wall_time
+            "{}: t = {:.6} s after {} steps in {:.3} s wall",
+            self.reason.name(),
+            self.time,
+            self.steps,
+            self.wall_time
         )?;
         if self.iterative {
             writeln!(
@@ -115,9 +124,10 @@ fn peak_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// Runs `case_path` to its end time (or `max_steps`), writing frames every `output.interval` steps
-/// plus the initial and final states. A failing step stops the run with an error; frames already
-/// written and the `.pvd` listing them stay valid.
+/// Runs `case_path` to its end time (or `max_steps`) with the core's run loop, writing frames every
+/// `output.interval` steps plus the initial and final states. A failing step or a tripped runaway
+/// guard stops the run with an error naming the diagnostic frame; frames already written and the
+/// `.pvd` listing them stay valid.
 pub fn run(case_path: &Path, options: &RunOptions) -> anyhow::Result<RunSummary> {
     let case = Case::from_path(case_path)?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -140,47 +150,49 @@ fn run_simulation<const D: usize>(
         .output
         .clone()
         .unwrap_or_else(|| case.output_folder.clone());
-    let mut writer = FrameWriter::create(&folder, &case.name, &case.output_fields)?;
-    let mut output_time = 0.0;
-    let mut write = |writer: &mut FrameWriter, sim: &Simulation<D>| {
-        let clock = Instant::now();
-        let written = writer.write(&sim.particles, sim.time);
-        output_time += clock.elapsed().as_secs_f64();
-        written
-    };
-    write(&mut writer, sim)?;
-    let iterative = matches!(sim.parameters.solver, Solver::ConjugateGradient { .. });
+    let writer = FrameWriter::create(&folder, &case.name, &case.output_fields)?;
+    let mut frames = FrameOutput::new(writer, case.output_interval);
+    let iterative = matches!(sim.parameters().solver, Solver::ConjugateGradient { .. });
     let mut progress = Progress::new(case.end_time, iterative, options.progress);
-    let max_steps = options.max_steps.unwrap_or(u64::MAX);
-    let mut last_frame_step = 0;
-    while !sim.finished() && sim.statistics.steps < max_steps {
-        let report = sim.step().inspect_err(|_| progress.finish())?;
-        let step = sim.statistics.steps;
-        progress.update(sim.time, step, report.solve.iterations);
-        if step % case.output_interval == 0 {
-            write(&mut writer, sim)?;
-            last_frame_step = step;
+    let control = RunControl {
+        max_steps: options.max_steps,
+        stop: None,
+        keep_going: options.keep_going,
+    };
+    let outcome = mps_core::run::run(sim, &mut [&mut frames, &mut progress], &control);
+    let reason = match outcome {
+        Ok(reason) => reason,
+        Err(error) => {
+            let written = frames.writer();
+            let diagnostic = frames
+                .diagnostic()
+                .map(|p| format!("; the failing state is in {}", p.display()))
+                .unwrap_or_default();
+            return Err(anyhow::anyhow!(
+                "{error}\nthe run failed{diagnostic}; the {} frames before it are listed in {}",
+                written.frames(),
+                written.series_path().display()
+            ));
         }
-    }
-    if last_frame_step != sim.statistics.steps {
-        write(&mut writer, sim)?;
-    }
-    progress.finish();
+    };
+    let writer = frames.writer();
+    let statistics = sim.statistics();
     Ok(RunSummary {
+        reason,
         wall_time: start.elapsed().as_secs_f64(),
-        steps: sim.statistics.steps,
-        time: sim.time,
+        steps: statistics.steps,
+        time: sim.time(),
         iterative,
-        mean_iterations: sim.statistics.mean_iterations(),
-        max_iterations: sim.statistics.max_iterations,
-        ghosts: sim.statistics.ghosts,
+        mean_iterations: statistics.mean_iterations(),
+        max_iterations: statistics.max_iterations,
+        ghosts: statistics.ghosts,
         frames: writer.frames(),
         // Absolute and without `..` (the case's folder joined with a relative output folder).
         series: std::fs::canonicalize(writer.series_path())
             .unwrap_or_else(|_| writer.series_path()),
         peak_memory: peak_memory(),
-        profile: sim.profile,
-        output_time,
+        profile: *sim.profile(),
+        output_time: frames.seconds(),
     })
 }
 
@@ -210,8 +222,8 @@ fn shorts(values: &[f64]) -> String {
 
 fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     use std::fmt::Write;
-    let p = &sim.parameters;
-    let s = &sim.particles;
+    let p = sim.parameters();
+    let s = sim.particles();
     let mut t = String::new();
     let _ = writeln!(t, "case {}: valid", case.name);
     let _ = writeln!(
@@ -268,12 +280,17 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         p.pressure_gradient, r.variational
     );
     let _ = writeln!(t, "  solver {:?}", p.solver);
-    let _ = writeln!(t, "  time step {:?}, end {} s", sim.time_step, sim.end_time);
+    let _ = writeln!(
+        t,
+        "  time step {:?}, end {} s",
+        sim.time_step(),
+        sim.end_time()
+    );
     let _ = writeln!(
         t,
         "  domain min {} max {} m",
-        shorts(sim.domain.min.as_slice()),
-        shorts(sim.domain.max.as_slice())
+        shorts(sim.domain().min.as_slice()),
+        shorts(sim.domain().max.as_slice())
     );
     let _ = writeln!(
         t,
@@ -281,6 +298,12 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         case.output_interval,
         case.output_folder.display(),
         case.output_fields
+    );
+    let g = sim.guard();
+    let _ = writeln!(
+        t,
+        "  guard: max speed {:.6} m/s, max ghosts {}, max n*/n0 {}",
+        g.max_speed, g.max_ghosts, g.max_density_ratio
     );
     t
 }

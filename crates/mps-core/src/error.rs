@@ -4,6 +4,7 @@
 //! also exposed as `source()`: a chain printer such as anyhow's `{:#}` would repeat it).
 
 use crate::pressure::SolveError;
+use crate::run::GuardTrip;
 use std::path::PathBuf;
 
 /// A case file that cannot be read, parsed or accepted.
@@ -76,6 +77,35 @@ pub enum RunError {
         particle: usize,
         /// Which quantity.
         quantity: &'static str,
+    },
+    /// The runaway guard tripped (`crate::run::RunawayGuard`).
+    #[error("step {step} (t = {time:.6} s): the run has blown up: {trip} (set `[guard]` limits or --keep-going to run past this)")]
+    Runaway {
+        /// Step number (1-based) after which the guard tripped.
+        step: u64,
+        /// Simulated time after that step \[s\].
+        time: f64,
+        /// What exceeded which limit.
+        trip: GuardTrip,
+    },
+    /// A run observer stopped the run (for example a Python callback that raised).
+    #[error("step {step} (t = {time:.6} s): {message}")]
+    Observer {
+        /// Steps completed.
+        step: u64,
+        /// Simulated time \[s\].
+        time: f64,
+        /// What the observer reported.
+        message: String,
+    },
+    /// A run failed, and then handling that failure failed too (for example writing the
+    /// diagnostic frame).
+    #[error("{first}; then: {then}")]
+    Also {
+        /// The run's own error.
+        first: Box<RunError>,
+        /// The error of its handling.
+        then: Box<RunError>,
     },
     /// Writing output failed.
     #[error("cannot write {path}: {cause}")]

@@ -11,7 +11,8 @@
 //! The crate is organised as the step reads: [`neighbours`] finds pairs, [`operators`] are the
 //! discrete differential operators, [`collision`], [`free_surface`] and [`pressure`] are the stages
 //! of [`scheme::step`], and [`simulation::Simulation`] owns the state and the reusable buffers.
-//! [`case`] turns a TOML case file into a validated [`case::Case`]; [`io`] writes ParaView files.
+//! [`case`] turns a TOML case file into a validated [`case::Case`]; [`run`] is the run loop the
+//! command line and the Python package share; [`io`] writes ParaView files.
 
 pub mod case;
 pub mod collision;
@@ -26,6 +27,7 @@ pub mod particles;
 pub mod pressure;
 pub mod reduce;
 mod rows;
+pub mod run;
 pub mod scheme;
 pub mod simulation;
 pub mod time;

@@ -6,8 +6,9 @@ use crate::domain::Domain;
 use crate::error::RunError;
 use crate::measures;
 use crate::operators::Kernel;
-use crate::particles::{ParticleKind, Particles, Vector};
-use crate::scheme::{self, SchemeParameters, StageProfile, StepReport, Workspace};
+use crate::particles::{Particles, Vector};
+use crate::run::RunawayGuard;
+use crate::scheme::{self, SchemeParameters, StageProfile, StepError, StepReport, Workspace};
 use crate::time::TimeStepping;
 use crate::weight::ReferenceValues;
 
@@ -35,27 +36,21 @@ impl RunStatistics {
     }
 }
 
-/// A simulation in `D` dimensions.
+/// A simulation in `D` dimensions: the state, the constants of the step and the buffers it reuses.
+/// Read through its accessors; [`crate::run::run`] drives it with observers, [`Simulation::step`]
+/// takes one step.
 #[derive(Debug)]
 pub struct Simulation<const D: usize> {
-    /// Particle state.
-    pub particles: Particles<D>,
-    /// Scheme constants.
-    pub parameters: SchemeParameters<D>,
-    /// Domain outside which fluid becomes ghost.
-    pub domain: Domain<D>,
-    /// Time-step control.
-    pub time_step: TimeStepping,
-    /// End time \[s\].
-    pub end_time: f64,
-    /// Simulated time \[s\].
-    pub time: f64,
-    /// Totals so far.
-    pub statistics: RunStatistics,
-    /// Reusable buffers of the step (holds the last neighbour lists and pressure system).
-    pub workspace: Workspace<D>,
-    /// Wall time per stage so far.
-    pub profile: StageProfile,
+    particles: Particles<D>,
+    parameters: SchemeParameters<D>,
+    domain: Domain<D>,
+    time_step: TimeStepping,
+    end_time: f64,
+    time: f64,
+    statistics: RunStatistics,
+    workspace: Workspace<D>,
+    profile: StageProfile,
+    guard: RunawayGuard,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -101,6 +96,7 @@ impl<const D: usize> Simulation<D> {
             },
         };
         let particles = geometry::generate::<D>(l0, &case.tanks, &case.fluid);
+        let guard = RunawayGuard::new(&case.guard, &particles, &parameters.gravity, l0);
         let domain = match &case.domain {
             Some((min, max)) => Domain {
                 min: Vector::from_fn(|d, _| min[d]),
@@ -118,7 +114,74 @@ impl<const D: usize> Simulation<D> {
             statistics: RunStatistics::default(),
             workspace: Workspace::default(),
             profile: StageProfile::default(),
+            guard,
         }
+    }
+
+    /// Particle state.
+    pub fn particles(&self) -> &Particles<D> {
+        &self.particles
+    }
+
+    /// Scheme constants.
+    pub fn parameters(&self) -> &SchemeParameters<D> {
+        &self.parameters
+    }
+
+    /// Domain outside which fluid becomes ghost.
+    pub fn domain(&self) -> &Domain<D> {
+        &self.domain
+    }
+
+    /// Time-step control.
+    pub fn time_step(&self) -> TimeStepping {
+        self.time_step
+    }
+
+    /// End time \[s\].
+    pub fn end_time(&self) -> f64 {
+        self.end_time
+    }
+
+    /// Simulated time \[s\].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.statistics.steps
+    }
+
+    /// Totals over the steps taken.
+    pub fn statistics(&self) -> RunStatistics {
+        self.statistics
+    }
+
+    /// Wall time per stage so far.
+    pub fn profile(&self) -> &StageProfile {
+        &self.profile
+    }
+
+    /// The buffers of the last step: its neighbour lists and pressure system.
+    pub fn workspace(&self) -> &Workspace<D> {
+        &self.workspace
+    }
+
+    /// The runaway guard's limits.
+    pub fn guard(&self) -> &RunawayGuard {
+        &self.guard
+    }
+
+    /// Checks the state against the runaway guard (see [`RunawayGuard`]).
+    pub fn check_guard(&self) -> Result<(), RunError> {
+        self.guard
+            .check(&self.particles, self.parameters.reference.n0_density)
+            .map_err(|trip| RunError::Runaway {
+                step: self.statistics.steps,
+                time: self.time,
+                trip,
+            })
     }
 
     /// Whether the end time is reached.
@@ -152,8 +215,15 @@ impl<const D: usize> Simulation<D> {
             &mut self.workspace,
             &mut self.profile,
         )
-        .map_err(|cause| RunError::Solve { step, time, cause })?;
-        self.check_finite(step, time)?;
+        .map_err(|e| match e {
+            StepError::Solve(cause) => RunError::Solve { step, time, cause },
+            StepError::NonFinite { particle, quantity } => RunError::NonFinite {
+                step,
+                time,
+                particle,
+                quantity,
+            },
+        })?;
         self.statistics.steps = step;
         self.statistics.total_iterations += report.solve.iterations as u64;
         self.statistics.max_iterations =
@@ -164,31 +234,6 @@ impl<const D: usize> Simulation<D> {
             _ => time + dt,
         };
         Ok(report)
-    }
-
-    fn check_finite(&self, step: u64, time: f64) -> Result<(), RunError> {
-        let s = &self.particles;
-        for i in 0..s.len() {
-            if s.kind[i] == ParticleKind::Ghost {
-                continue;
-            }
-            let quantity = if !s.position[i].iter().all(|x| x.is_finite()) {
-                "position"
-            } else if !s.velocity[i].iter().all(|x| x.is_finite()) {
-                "velocity"
-            } else if !s.pressure[i].is_finite() {
-                "pressure"
-            } else {
-                continue;
-            };
-            return Err(RunError::NonFinite {
-                step,
-                time,
-                particle: i,
-                quantity,
-            });
-        }
-        Ok(())
     }
 }
 

@@ -31,6 +31,21 @@ pub struct CaseFile {
     /// Output.
     #[serde(default)]
     pub output: OutputFile,
+    /// Runaway-guard limits.
+    #[serde(default)]
+    pub guard: GuardFile,
+}
+
+/// `[guard]`: limits of the runaway guard (`mps_core::run::RunawayGuard`).
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuardFile {
+    /// Fluid speed limit [m/s] (default `3·sqrt(2 g H₀)`).
+    pub max_speed: Option<f64>,
+    /// Largest fraction of the fluid that may turn to ghosts (default 0.1).
+    pub max_ghost_fraction: Option<f64>,
+    /// Largest `n*/n⁰` of a non-surface fluid particle (default 2).
+    pub max_density_ratio: Option<f64>,
 }
 
 /// `[physics]`.

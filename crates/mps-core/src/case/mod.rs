@@ -54,6 +54,8 @@ pub struct Case {
     pub output_interval: u64,
     /// Fields written besides positions.
     pub output_fields: Vec<Field>,
+    /// Runaway-guard limits.
+    pub guard: crate::run::GuardOptions,
 }
 
 impl Case {

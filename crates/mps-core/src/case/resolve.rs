@@ -5,6 +5,7 @@ use super::geometry::{self, FluidBlock, FluidOverWall, Tank};
 use super::Case;
 use crate::error::CaseError;
 use crate::pressure::{Preconditioner, PressureGradient, Solver, SourceTerm};
+use crate::run::GuardOptions;
 use crate::time::TimeStepping;
 use crate::weight::WeightSpec;
 use std::path::Path;
@@ -264,6 +265,32 @@ fn solver(file: Option<SolverFile>) -> Result<Solver, CaseError> {
     })
 }
 
+fn guard(file: GuardFile) -> Result<GuardOptions, CaseError> {
+    let default = GuardOptions::default();
+    let fraction = match file.max_ghost_fraction {
+        Some(f) if !(0.0..=1.0).contains(&f) => {
+            return Err(CaseError::invalid(
+                "guard.max_ghost_fraction",
+                f,
+                "must be in [0, 1] (a fraction of the fluid particles)",
+            ))
+        }
+        Some(f) => f,
+        None => default.max_ghost_fraction,
+    };
+    Ok(GuardOptions {
+        max_speed: file
+            .max_speed
+            .map(|v| positive("guard.max_speed", v))
+            .transpose()?,
+        max_ghost_fraction: fraction,
+        max_density_ratio: positive(
+            "guard.max_density_ratio",
+            file.max_density_ratio.unwrap_or(default.max_density_ratio),
+        )?,
+    })
+}
+
 fn time_step(file: TimeStepFile) -> Result<TimeStepping, CaseError> {
     Ok(match file {
         TimeStepFile::Fixed { dt } => TimeStepping::Fixed {
@@ -397,5 +424,6 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         output_folder,
         output_interval,
         output_fields: file.output.fields.unwrap_or_else(|| Field::ALL.to_vec()),
+        guard: guard(file.guard)?,
     })
 }

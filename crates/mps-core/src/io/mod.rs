@@ -1,4 +1,5 @@
-//! ParaView output: one VTU file per frame and a `.pvd` series rewritten after every frame.
+//! ParaView output: one VTU file per frame and a `.pvd` series rewritten after every frame;
+//! [`FrameOutput`] is the frame rule of a run.
 
 mod pvd;
 mod vtu;
@@ -9,7 +10,11 @@ pub use vtu::write_vtu;
 use crate::case::Field;
 use crate::error::RunError;
 use crate::particles::Particles;
+use crate::run::{Observer, StopReason};
+use crate::scheme::StepReport;
+use crate::simulation::Simulation;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// Writes frames `<folder>/<name>_<NNNNNN>.vtu` and keeps `<folder>/<name>.pvd` valid after each.
 #[derive(Debug)]
@@ -45,6 +50,20 @@ impl FrameWriter {
         self.folder.join(format!("{}.pvd", self.name))
     }
 
+    /// Writes the state of a failed run to `<folder>/<name>_failed.vtu`, a diagnostic frame that
+    /// the `.pvd` series does not list.
+    pub fn write_diagnostic<const D: usize>(
+        &self,
+        particles: &Particles<D>,
+    ) -> Result<PathBuf, RunError> {
+        let path = self.folder.join(format!("{}_failed.vtu", self.name));
+        write_vtu(&path, particles, &self.fields).map_err(|cause| RunError::Output {
+            path: path.clone(),
+            cause,
+        })?;
+        Ok(path)
+    }
+
     /// Writes one frame at `time` and rewrites the series file.
     pub fn write<const D: usize>(
         &mut self,
@@ -66,5 +85,80 @@ impl FrameWriter {
                 cause,
             })?;
         Ok(path)
+    }
+}
+
+/// The frame rule of a run as an [`Observer`]: the initial state, every `interval` steps, and the
+/// final state; on failure a diagnostic frame ([`FrameWriter::write_diagnostic`]).
+#[derive(Debug)]
+pub struct FrameOutput {
+    writer: FrameWriter,
+    interval: u64,
+    last_frame_step: Option<u64>,
+    seconds: f64,
+    diagnostic: Option<PathBuf>,
+}
+
+impl FrameOutput {
+    /// Frames of `writer` every `interval` (≥ 1) steps.
+    pub fn new(writer: FrameWriter, interval: u64) -> Self {
+        FrameOutput {
+            writer,
+            interval: interval.max(1),
+            last_frame_step: None,
+            seconds: 0.0,
+            diagnostic: None,
+        }
+    }
+
+    /// The writer (frames written, the series path).
+    pub fn writer(&self) -> &FrameWriter {
+        &self.writer
+    }
+
+    /// Wall time spent writing \[s\].
+    pub fn seconds(&self) -> f64 {
+        self.seconds
+    }
+
+    /// The diagnostic frame of a failed run, once written.
+    pub fn diagnostic(&self) -> Option<&Path> {
+        self.diagnostic.as_deref()
+    }
+
+    fn frame<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+        let clock = Instant::now();
+        let written = self.writer.write(sim.particles(), sim.time());
+        self.seconds += clock.elapsed().as_secs_f64();
+        self.last_frame_step = Some(sim.step_count());
+        written.map(|_| ())
+    }
+}
+
+impl<const D: usize> Observer<D> for FrameOutput {
+    fn start(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+        self.frame(sim)
+    }
+
+    fn after_step(&mut self, sim: &Simulation<D>, _report: &StepReport) -> Result<(), RunError> {
+        if sim.step_count() % self.interval == 0 {
+            self.frame(sim)?;
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self, sim: &Simulation<D>, _reason: StopReason) -> Result<(), RunError> {
+        if self.last_frame_step != Some(sim.step_count()) {
+            self.frame(sim)?;
+        }
+        Ok(())
+    }
+
+    fn failed(&mut self, sim: &Simulation<D>, _error: &RunError) -> Result<(), RunError> {
+        let clock = Instant::now();
+        let written = self.writer.write_diagnostic(sim.particles());
+        self.seconds += clock.elapsed().as_secs_f64();
+        self.diagnostic = Some(written?);
+        Ok(())
     }
 }

@@ -39,6 +39,46 @@ pub struct StepReport {
     pub new_ghosts: usize,
 }
 
+/// Why a step could not be completed.
+#[derive(Debug)]
+pub enum StepError {
+    /// The pressure solve failed.
+    Solve(SolveError),
+    /// A particle's state became NaN or infinite (checked after the prediction, before the
+    /// neighbour search sees the positions, and at the end of the step).
+    NonFinite {
+        /// Particle index.
+        particle: usize,
+        /// `position`, `velocity` or `pressure`.
+        quantity: &'static str,
+    },
+}
+
+/// The first active particle with a non-finite position, velocity or pressure.
+pub fn first_non_finite<const D: usize>(s: &Particles<D>) -> Option<(usize, &'static str)> {
+    (0..s.len()).find_map(|i| {
+        let quantity = if !s.kind[i].is_active() {
+            return None;
+        } else if !s.position[i].iter().all(|x| x.is_finite()) {
+            "position"
+        } else if !s.velocity[i].iter().all(|x| x.is_finite()) {
+            "velocity"
+        } else if !s.pressure[i].is_finite() {
+            "pressure"
+        } else {
+            return None;
+        };
+        Some((i, quantity))
+    })
+}
+
+fn finite<const D: usize>(s: &Particles<D>) -> Result<(), StepError> {
+    match first_non_finite(s) {
+        Some((particle, quantity)) => Err(StepError::NonFinite { particle, quantity }),
+        None => Ok(()),
+    }
+}
+
 /// Advances `particles` by one step of `dt`, adding each stage's wall time to `profile`.
 pub fn step<const D: usize>(
     parameters: &SchemeParameters<D>,
@@ -47,7 +87,7 @@ pub fn step<const D: usize>(
     particles: &mut Particles<D>,
     work: &mut Workspace<D>,
     profile: &mut StageProfile,
-) -> Result<StepReport, SolveError> {
+) -> Result<StepReport, StepError> {
     let (p, s, w) = (parameters, particles, work);
     let radius = p.laplacian.radius;
     profile.time(Stage::Neighbours, || {
@@ -57,6 +97,7 @@ pub fn step<const D: usize>(
         stages::explicit_acceleration(p, s, w);
         stages::predict(s, &w.acceleration, dt);
     });
+    finite(s)?;
     profile.time(Stage::Neighbours, || {
         w.neighbours.refresh(s, radius, stages::skin(p, s, dt))
     });
@@ -70,13 +111,16 @@ pub fn step<const D: usize>(
         stages::boundary_conditions(p, s, w)
     });
     profile.time(Stage::Assembly, || stages::assemble_pressure(p, s, w, dt));
-    let solve = profile.time(Stage::Solve, || stages::solve_pressure(p, s, w))?;
+    let solve = profile
+        .time(Stage::Solve, || stages::solve_pressure(p, s, w))
+        .map_err(StepError::Solve)?;
     profile.time(Stage::Gradient, || stages::pressure_acceleration(p, s, w));
     let new_ghosts = profile.time(Stage::Correction, || {
         stages::correct(s, &w.acceleration, dt);
         crate::walls::reflect(&p.walls, p.collision.restitution, s);
         domain.remove_escaped(s)
     });
+    finite(s)?;
     Ok(StepReport {
         dt,
         solve,

@@ -1,0 +1,128 @@
+//! The run loop shared by the command line and the Python package: it steps a [`Simulation`],
+//! checks the runaway guard after every step, calls the [`Observer`]s (frames, progress, probes…)
+//! and honours a stop request between two steps.
+//!
+//! Signal handling is the adapters' business: they set the [`RunControl::stop`] flag, and the loop
+//! returns [`StopReason::Interrupted`] after the step in progress, with the state valid.
+
+mod guard;
+
+pub use guard::{GuardOptions, GuardTrip, RunawayGuard};
+
+use crate::error::RunError;
+use crate::scheme::StepReport;
+use crate::simulation::Simulation;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Something that watches a run: called with the initial state, after every step, and once at the
+/// end or on failure.
+pub trait Observer<const D: usize> {
+    /// Called once before the first step, with the state the run starts from.
+    fn start(&mut self, _sim: &Simulation<D>) -> Result<(), RunError> {
+        Ok(())
+    }
+
+    /// Called after every completed step; an error stops the run.
+    fn after_step(&mut self, sim: &Simulation<D>, report: &StepReport) -> Result<(), RunError>;
+
+    /// Called once when the run ends without error (for whatever [`StopReason`]).
+    fn finish(&mut self, _sim: &Simulation<D>, _reason: StopReason) -> Result<(), RunError> {
+        Ok(())
+    }
+
+    /// Called once when the run fails, with the failing state; an error here is reported beside
+    /// the run's own error (which stays the one returned).
+    fn failed(&mut self, _sim: &Simulation<D>, _error: &RunError) -> Result<(), RunError> {
+        Ok(())
+    }
+}
+
+/// Why a run ended without error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopReason {
+    /// The end time was reached.
+    Finished,
+    /// The step limit ([`RunControl::max_steps`]) was reached.
+    StepLimit,
+    /// A stop was requested ([`RunControl::stop`]).
+    Interrupted,
+}
+
+impl StopReason {
+    /// The status word of run summaries: `finished`, `step_limit`, `interrupted`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Finished => "finished",
+            StopReason::StepLimit => "step_limit",
+            StopReason::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// Limits and switches of one run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunControl<'a> {
+    /// Stop once the simulation has taken this many steps in total.
+    pub max_steps: Option<u64>,
+    /// Stop between two steps once this flag is set.
+    pub stop: Option<&'a AtomicBool>,
+    /// Run past the runaway guard (its trips are not errors).
+    pub keep_going: bool,
+}
+
+/// Runs `sim` to its end time (or a limit of `control`), calling every observer. On error every
+/// observer's [`Observer::failed`] is called with the failing state, then the error is returned.
+pub fn run<const D: usize>(
+    sim: &mut Simulation<D>,
+    observers: &mut [&mut dyn Observer<D>],
+    control: &RunControl<'_>,
+) -> Result<StopReason, RunError> {
+    match drive(sim, observers, control) {
+        Ok(reason) => {
+            for observer in observers.iter_mut() {
+                observer.finish(sim, reason)?;
+            }
+            Ok(reason)
+        }
+        Err(error) => {
+            let mut error = error;
+            for observer in observers.iter_mut() {
+                if let Err(also) = observer.failed(sim, &error) {
+                    error = RunError::Also {
+                        first: Box::new(error),
+                        then: Box::new(also),
+                    };
+                }
+            }
+            Err(error)
+        }
+    }
+}
+
+fn drive<const D: usize>(
+    sim: &mut Simulation<D>,
+    observers: &mut [&mut dyn Observer<D>],
+    control: &RunControl<'_>,
+) -> Result<StopReason, RunError> {
+    for observer in observers.iter_mut() {
+        observer.start(sim)?;
+    }
+    loop {
+        if sim.finished() {
+            return Ok(StopReason::Finished);
+        }
+        if control.max_steps.is_some_and(|m| sim.step_count() >= m) {
+            return Ok(StopReason::StepLimit);
+        }
+        if control.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Ok(StopReason::Interrupted);
+        }
+        let report = sim.step()?;
+        if !control.keep_going {
+            sim.check_guard()?;
+        }
+        for observer in observers.iter_mut() {
+            observer.after_step(sim, &report)?;
+        }
+    }
+}
