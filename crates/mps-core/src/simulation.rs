@@ -88,6 +88,7 @@ impl<const D: usize> Simulation<D> {
             compressibility: s.compressibility,
             source: s.source,
             pressure_gradient: s.pressure_gradient,
+            laplacian_model: s.laplacian,
             solver: case.solver,
             walls: if s.wall_reflection {
                 crate::walls::wall_planes(&case.tanks, l0, s.collision_distance * l0)

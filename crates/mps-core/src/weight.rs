@@ -46,6 +46,14 @@ impl WeightFunction {
         }
     }
 
+    /// `r_min` of [`WeightFunction::Bounded`] (0 for the standard weight).
+    pub fn min_distance(self) -> f64 {
+        match self {
+            WeightFunction::Standard => 0.0,
+            WeightFunction::Bounded { min_distance } => min_distance,
+        }
+    }
+
     /// `dw/dr` at distance `r` for the effective radius `re`: `−r_e/r²` below `re` (0 below `r_min`
     /// for [`WeightFunction::Bounded`], where the weight is constant), 0 from `re` on. Computed, then
     /// selected, as [`WeightFunction::eval`].

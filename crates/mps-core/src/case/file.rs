@@ -69,6 +69,9 @@ pub enum Preset {
     Default,
     /// The book's program exactly.
     Book,
+    /// The scheme that was the default before the accuracy options: the book's plus the bounded
+    /// weight and wall reflection (today identical to `default`).
+    Legacy,
 }
 
 /// `[scheme]`: a preset, and optional overrides of its values.
@@ -94,6 +97,8 @@ pub struct SchemeFile {
     pub wall_reflection: Option<bool>,
     /// Pressure gradient of the correction stage.
     pub pressure_gradient: Option<crate::pressure::PressureGradient>,
+    /// Laplacian of the pressure matrix.
+    pub laplacian: Option<crate::pressure::PressureLaplacian>,
 }
 
 /// `[scheme.radius]` in multiples of l0.

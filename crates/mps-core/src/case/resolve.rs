@@ -4,7 +4,7 @@ use super::file::*;
 use super::geometry::{self, FluidBlock, FluidOverWall, Tank};
 use super::Case;
 use crate::error::CaseError;
-use crate::pressure::{Preconditioner, PressureGradient, Solver, SourceTerm};
+use crate::pressure::{Preconditioner, PressureGradient, PressureLaplacian, Solver, SourceTerm};
 use crate::run::GuardOptions;
 use crate::time::TimeStepping;
 use crate::weight::WeightSpec;
@@ -35,6 +35,8 @@ pub struct SchemeOptions {
     pub wall_reflection: bool,
     /// Pressure gradient of the correction stage.
     pub pressure_gradient: PressureGradient,
+    /// Laplacian of the pressure matrix.
+    pub laplacian: PressureLaplacian,
 }
 
 impl SchemeOptions {
@@ -51,22 +53,27 @@ impl SchemeOptions {
         source: SourceTerm::NumberDensity { relaxation: 0.2 },
         wall_reflection: false,
         pressure_gradient: PressureGradient::MinimumPressure,
+        laplacian: PressureLaplacian::Standard,
     };
 
-    /// The default scheme: the book's constants plus the named stabilisation: the weight bounded
+    /// The `legacy` scheme: the book's constants plus the named stabilisation: the weight bounded
     /// below 0.5 l0 ([`WeightSpec::Bounded`]) and wall reflection ([`crate::walls`]); see
     /// `docs/case-file.md`.
-    pub const DEFAULT: SchemeOptions = SchemeOptions {
+    pub const LEGACY: SchemeOptions = SchemeOptions {
         weight: WeightSpec::Bounded { min_distance: 0.5 },
         wall_reflection: true,
         ..SchemeOptions::BOOK
     };
+
+    /// The default scheme (today the `legacy` one).
+    pub const DEFAULT: SchemeOptions = SchemeOptions::LEGACY;
 
     /// The options of a preset.
     pub fn preset(preset: Preset) -> SchemeOptions {
         match preset {
             Preset::Default => SchemeOptions::DEFAULT,
             Preset::Book => SchemeOptions::BOOK,
+            Preset::Legacy => SchemeOptions::LEGACY,
         }
     }
 }
@@ -188,14 +195,18 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
     if let Some(gradient) = file.pressure_gradient {
         s.pressure_gradient = gradient;
     }
+    if let Some(laplacian) = file.laplacian {
+        s.laplacian = laplacian;
+    }
     if let Some(source) = file.source {
-        let (SourceTerm::NumberDensity { relaxation } | SourceTerm::Mixed { relaxation }) = source;
-        if !(relaxation > 0.0 && relaxation <= 1.0) {
-            return Err(CaseError::invalid(
-                "scheme.source.relaxation",
-                relaxation,
-                "must be in (0, 1]",
-            ));
+        if let Some(relaxation) = source.relaxation() {
+            if !(relaxation > 0.0 && relaxation <= 1.0) {
+                return Err(CaseError::invalid(
+                    "scheme.source.relaxation",
+                    relaxation,
+                    "must be in (0, 1]",
+                ));
+            }
         }
         s.source = source;
     }

@@ -146,6 +146,37 @@ pub fn divergence<const D: usize>(
     });
 }
 
+/// Time derivative of the number density along the motion, `Dn_i/Dt = Σ_j w′(r_ij) (r_ij·u_ij)/r_ij`
+/// (`u_ij = u_j − u_i`), over neighbours with `include(j)`, for every `i` with `target(i)` (zero
+/// elsewhere): the higher-order source of Khayyer & Gotoh (2009). For the standard weight this is
+/// `−r_e Σ_j (r_ij·u_ij)/r³`; with the bounded weight `w′ = 0` below `r_min`.
+#[allow(clippy::too_many_arguments)]
+pub fn number_density_rate<const D: usize>(
+    positions: &[Vector<D>],
+    velocities: &[Vector<D>],
+    neighbours: &NeighbourList,
+    kernel: Kernel,
+    target: impl Fn(usize) -> bool + Sync,
+    include: impl Fn(usize) -> bool + Sync,
+    out: &mut [f64],
+) {
+    out.par_iter_mut().enumerate().for_each(|(i, rate)| {
+        *rate = 0.0;
+        if !target(i) {
+            return;
+        }
+        for &j in neighbours.of(i) {
+            let j = j as usize;
+            if include(j) {
+                let r_ij = positions[j] - positions[i];
+                let distance = r_ij.norm_squared().sqrt();
+                let slope = kernel.weight.derivative(distance, kernel.radius);
+                *rate += slope * r_ij.dot(&(velocities[j] - velocities[i])) / distance;
+            }
+        }
+    });
+}
+
 /// Laplacian of a vector field: `(2d/(λ n⁰)) Σ_{j, include(j)} (u_j − u_i) w_ij` for every `i` with
 /// `target(i)` (zero elsewhere). The scheme uses it for viscosity, with the book's operation order
 /// (sum of `(u_j − u_i) w`, then one multiply).

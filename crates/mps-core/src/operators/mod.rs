@@ -6,7 +6,8 @@
 //! - gradient `⟨∇φ⟩_i = (d/n⁰) Σ_{j≠i} (φ_j − φ̂_i) r_ij w_ij / |r_ij|²` with `φ̂_i = φ_i` (standard)
 //!   or a per-particle base value (the minimum-pressure gradient);
 //! - divergence `⟨∇·u⟩_i = (d/n⁰) Σ_{j≠i} (u_j − u_i)·r_ij w_ij / |r_ij|²`;
-//! - Laplacian `⟨∇²φ⟩_i = (2d/(λ n⁰)) Σ_{j≠i} (φ_j − φ_i) w_ij`.
+//! - Laplacian `⟨∇²φ⟩_i = (2d/(λ n⁰)) Σ_{j≠i} (φ_j − φ_i) w_ij`;
+//! - rate of the number density `Dn_i/Dt = Σ_{j≠i} w′(|r_ij|) (r_ij·(u_j − u_i))/|r_ij|`.
 //!
 //! Each function loops over the given [`NeighbourList`](crate::neighbours::NeighbourList) (built for a radius ≥ `r_e`; pairs beyond
 //! `r_e` weigh 0), writes only slot `i` of its output (gather-only, so thread-count independent) and
@@ -18,7 +19,8 @@
 mod kernels;
 
 pub use kernels::{
-    divergence, gradient, gradient_with_base, laplacian, laplacian_scalar, number_density, Kernel,
+    divergence, gradient, gradient_with_base, laplacian, laplacian_scalar, number_density,
+    number_density_rate, Kernel,
 };
 
 #[cfg(test)]

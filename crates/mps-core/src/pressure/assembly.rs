@@ -1,7 +1,8 @@
 //! Assembly of the pressure Poisson equation (the book's `setSourceTerm` and `setMatrix`).
 //!
-//! For every inner particle `i`, with `c_ij = (2d/(λ n⁰_lap)) w_ij / ρ` over inner and surface
-//! neighbours `j` within the Laplacian radius:
+//! For every inner particle `i`, with `c_ij = (2d/(λ n⁰_lap)) w_ij / ρ` (or the higher-order
+//! Laplacian's, [`PressureLaplacian`]) over inner and surface neighbours `j` within the Laplacian
+//! radius:
 //!
 //! `Σ_j c_ij (p_i − p_j) + (α/Δt²) p_i = b_i`,
 //!
@@ -24,6 +25,40 @@ use std::ops::Range;
 const ROWS_PER_CHUNK: usize = 512;
 use faer::sparse::{SparseRowMatRef, SymbolicSparseRowMatRef};
 
+/// The discrete Laplacian of the pressure matrix.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureLaplacian {
+    /// The book's `c_ij = (2d/(λ n⁰)) w_ij / ρ`.
+    #[default]
+    Standard,
+    /// The higher-order Laplacian (HL), the divergence of the gradient of the kernel:
+    /// `c_ij = (5 − d) r_e / (n⁰ r_ij³) / ρ` (3 r_e/(n⁰ r³) in 2D, 2 r_e/(n⁰ r³) in 3D), with `r`
+    /// held at `r_min` below the bounded weight's `r_min`. No `λ`; the matrix stays symmetric.
+    ///
+    /// # References
+    /// Khayyer, A. & Gotoh, H. (2010), A higher order Laplacian model for enhancement and
+    /// stabilization of pressure calculation by the MPS method, *Applied Ocean Research* 32,
+    /// 124–131; the 3D form: Khayyer, A. & Gotoh, H. (2012), *Applied Ocean Research* 37, 120–126.
+    HigherOrder,
+}
+
+impl PressureLaplacian {
+    /// `c_ij ρ` for a pair at distance `r` (`r < r_e`).
+    #[inline]
+    pub fn coefficient<const D: usize>(&self, c: &PressureCoefficients, r: f64) -> f64 {
+        match self {
+            PressureLaplacian::Standard => {
+                2.0 * D as f64 / (c.n0_laplacian * c.lambda) * c.kernel.weight(r)
+            }
+            PressureLaplacian::HigherOrder => {
+                let r = r.max(c.kernel.weight.min_distance());
+                (5.0 - D as f64) * c.kernel.radius / (c.n0_laplacian * r * r * r)
+            }
+        }
+    }
+}
+
 /// Constants of the pressure equation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PressureCoefficients {
@@ -39,6 +74,8 @@ pub struct PressureCoefficients {
     pub compressibility: f64,
     /// Particle spacing l0 \[m\] (sizes the multigrid aggregates).
     pub spacing: f64,
+    /// The discrete Laplacian.
+    pub laplacian: PressureLaplacian,
 }
 
 /// The assembled system `A p = b` over inner particles, in ascending particle order.
@@ -120,7 +157,6 @@ impl PressureSystem {
         self.rhs
             .extend(self.particle_of.iter().map(|&i| source[i as usize]));
 
-        let a = 2.0 * D as f64 / (c.n0_laplacian * c.lambda);
         let (particle_of, unknown_of) = (&self.particle_of, &self.unknown_of);
         let radius = c.kernel.radius;
         let distance = |i: usize, j: usize| (position[j] - position[i]).norm_squared().sqrt();
@@ -163,7 +199,7 @@ impl PressureSystem {
                     }
                     let r = distance(i, j);
                     debug_assert!(r < radius, "pair ({i}, {j}) beyond the Laplacian radius");
-                    let coefficient = a * c.kernel.weight(r) / c.density;
+                    let coefficient = c.laplacian.coefficient::<D>(c, r) / c.density;
                     if role[j] == PressureRole::Inner {
                         if j > i && diagonal_at.is_none() {
                             diagonal_at = Some(k);

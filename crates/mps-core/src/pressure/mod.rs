@@ -12,12 +12,18 @@ pub mod solve;
 pub mod source;
 pub mod variational;
 
-pub use assembly::{PressureCoefficients, PressureSystem};
-pub use gradient::{minimum_pressure, pressure_acceleration};
+#[cfg(test)]
+mod option_tests;
+
+pub use assembly::{PressureCoefficients, PressureLaplacian, PressureSystem};
+pub use gradient::{
+    cmps_pressure_acceleration, corrected_pressure_acceleration, minimum_pressure,
+    pressure_acceleration,
+};
 pub use incomplete_cholesky::IncompleteCholesky;
 pub use multigrid::Multigrid;
 pub use solve::{Preconditioner, SolveError, SolveReport, Solver, SolverWorkspace};
-pub use source::SourceTerm;
+pub use source::{SourceInputs, SourceTerm};
 pub use variational::{variational_pressure_acceleration, PressureGradient};
 
 /// The book's clamp `p_i = max(p_i, 0)`.

@@ -42,6 +42,12 @@ pub enum PressureGradient {
     MinimumPressure,
     /// The variational gradient of this module ([`variational_pressure_acceleration`]).
     Variational,
+    /// The momentum-conserving CMPS gradient of Khayyer & Gotoh (2008)
+    /// ([`super::gradient::cmps_pressure_acceleration`]).
+    Cmps,
+    /// The corrected gradient (GC) of Khayyer & Gotoh (2011)
+    /// ([`super::gradient::corrected_pressure_acceleration`]).
+    Corrected,
 }
 
 /// `−∇p/ρ` of fluid particles in the variational form (zero for other kinds). `kernel` is the

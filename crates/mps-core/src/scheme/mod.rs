@@ -94,6 +94,7 @@ pub fn step<const D: usize>(
         w.neighbours.refresh(s, radius, stages::skin(p, s, dt))
     });
     profile.time(Stage::Explicit, || {
+        stages::start_state(p, s, w);
         stages::explicit_acceleration(p, s, w);
         stages::predict(s, &w.acceleration, dt);
     });

@@ -3,7 +3,9 @@
 use crate::collision::CollisionModel;
 use crate::operators::Kernel;
 use crate::particles::Vector;
-use crate::pressure::{PressureCoefficients, PressureGradient, Solver, SourceTerm};
+use crate::pressure::{
+    PressureCoefficients, PressureGradient, PressureLaplacian, Solver, SourceTerm,
+};
 use crate::walls::WallPlane;
 use crate::weight::ReferenceValues;
 
@@ -36,6 +38,8 @@ pub struct SchemeParameters<const D: usize> {
     pub source: SourceTerm,
     /// Pressure gradient of the correction stage.
     pub pressure_gradient: PressureGradient,
+    /// Laplacian of the pressure matrix.
+    pub laplacian_model: PressureLaplacian,
     /// Pressure solver.
     pub solver: Solver,
     /// Reflecting wall planes (empty without wall reflection).
@@ -52,6 +56,7 @@ impl<const D: usize> SchemeParameters<D> {
             density: self.density,
             compressibility: self.compressibility,
             spacing: self.spacing,
+            laplacian: self.laplacian_model,
         }
     }
 }

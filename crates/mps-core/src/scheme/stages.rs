@@ -5,7 +5,7 @@ use crate::collision;
 use crate::free_surface::{classify, connect_to_surface, PressureRole};
 use crate::operators;
 use crate::particles::{ParticleKind, Particles, Vector};
-use crate::pressure::{self, PressureGradient, SolveError, SolveReport};
+use crate::pressure::{self, PressureGradient, SolveError, SolveReport, SourceInputs};
 use rayon::prelude::*;
 
 /// Steps of travel at its current speed that each particle's neighbour-list skin allows for.
@@ -135,6 +135,41 @@ pub(super) fn number_density<const D: usize>(
     );
 }
 
+/// `n_i` and `Dn_i/Dt` at the start of the step, for the error-compensating source (nothing for
+/// the other sources). The list holds every pair within the number-density radius (its pairs
+/// beyond weigh 0).
+pub(super) fn start_state<const D: usize>(
+    p: &SchemeParameters<D>,
+    s: &Particles<D>,
+    w: &mut Workspace<D>,
+) {
+    if !p.source.needs_start_state() {
+        return;
+    }
+    w.start_density.resize(s.len(), 0.0);
+    w.start_rate.resize(s.len(), 0.0);
+    let kind = &s.kind;
+    let fluid = |i: usize| kind[i] == ParticleKind::Fluid;
+    let active = |j: usize| kind[j].is_active();
+    operators::number_density(
+        &s.position,
+        &w.neighbours.list,
+        p.number_density,
+        fluid,
+        active,
+        &mut w.start_density,
+    );
+    operators::number_density_rate(
+        &s.position,
+        &s.velocity,
+        &w.neighbours.list,
+        p.number_density,
+        fluid,
+        active,
+        &mut w.start_rate,
+    );
+}
+
 /// The β test and the connectivity of inner particles to the free surface.
 pub(super) fn boundary_conditions<const D: usize>(
     p: &SchemeParameters<D>,
@@ -171,15 +206,22 @@ pub(super) fn assemble_pressure<const D: usize>(
 ) {
     w.source.resize(s.len(), 0.0);
     let role = &w.role;
-    p.source.evaluate(
+    let inputs = SourceInputs {
         dt,
-        p.reference.n0_density,
-        &s.number_density,
-        &s.position,
-        &s.velocity,
-        &w.neighbours.short,
-        p.gradient,
-        p.reference.n0_gradient,
+        n0: p.reference.n0_density,
+        number_density: &s.number_density,
+        position: &s.position,
+        velocity: &s.velocity,
+        neighbours: &w.neighbours.short,
+        density_kernel: p.number_density,
+        gradient_kernel: p.gradient,
+        n0_gradient: p.reference.n0_gradient,
+        kind: &s.kind,
+        start_density: &w.start_density,
+        start_rate: &w.start_rate,
+    };
+    p.source.evaluate(
+        &inputs,
         |i| role[i] == PressureRole::Inner,
         &mut w.divergence,
         &mut w.source,
@@ -216,7 +258,7 @@ pub(super) fn solve_pressure<const D: usize>(
     Ok(report)
 }
 
-/// `−∇p/ρ` on fluid particles with the minimum-pressure or the variational gradient.
+/// `−∇p/ρ` on fluid particles with the chosen gradient ([`PressureGradient`]).
 pub(super) fn pressure_acceleration<const D: usize>(
     p: &SchemeParameters<D>,
     s: &Particles<D>,
@@ -245,7 +287,12 @@ pub(super) fn pressure_acceleration<const D: usize>(
         &s.pressure,
         &mut w.minimum_pressure,
     );
-    pressure::pressure_acceleration(
+    let gradient = match p.pressure_gradient {
+        PressureGradient::Cmps => pressure::cmps_pressure_acceleration,
+        PressureGradient::Corrected => pressure::corrected_pressure_acceleration,
+        _ => pressure::pressure_acceleration,
+    };
+    gradient(
         &s.position,
         &s.kind,
         &w.neighbours.short,

@@ -25,4 +25,6 @@ pub struct Workspace<const D: usize> {
     pub(crate) minimum_pressure: Vec<f64>,
     pub(crate) source: Vec<f64>,
     pub(crate) divergence: Vec<f64>,
+    pub(crate) start_density: Vec<f64>,
+    pub(crate) start_rate: Vec<f64>,
 }
