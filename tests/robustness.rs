@@ -1,5 +1,6 @@
 //! The default scheme runs the thesis case (`cases/dam_break_2d.toml`) to 2.0 s without the
-//! book program's blow-up, and leaves the flow before 1.2 s within 5 % of the `book` preset.
+//! book program's blow-up; the `legacy` scheme's stabilisation leaves the flow before 1.2 s within
+//! 5 % of the `book` preset.
 
 mod common;
 
@@ -156,26 +157,26 @@ fn window_means(samples: &[[f64; 3]]) -> Vec<[f64; 3]> {
 /// limit 3·sqrt(2gH), whichever comes first. Its blow-up moves with round-off (1.13–1.52 s over
 /// builds and solvers; with one build's round-off its energy grew by ≈ 7 % between 1.10 and 1.15 s,
 /// with another its kinetic energy rose by a quarter over 1.1–1.2 s, from 1.13 s over the speed
-/// limit, before its mechanical energy rose by 1 % at 1.70 s); the default's energy only falls,
+/// limit, before its mechanical energy rose by 1 % at 1.70 s); legacy's energy only falls,
 /// checked above to 2 s. The column
 /// height is printed but not held to 5 % after the impact: it falls below 12 l0 by 0.6 s, where one
 /// particle row is already 8 % of it, and the return wave's run-up on the wall (1.1–1.2 s) makes it
 /// jump by 0.1 m within a few steps.
 #[test]
-fn stabilisation_leaves_the_flow_before_1_2_s_within_5_percent_of_the_book() {
-    let ((default, default_rise), (book, book_rise)) =
-        (history(Preset::Default), history(Preset::Book));
+fn legacy_stabilisation_leaves_the_flow_before_1_2_s_within_5_percent_of_the_book() {
+    let ((legacy, legacy_rise), (book, book_rise)) =
+        (history(Preset::Legacy), history(Preset::Book));
     assert_eq!(
-        default_rise, 1.2,
-        "the default scheme became unstable at t = {default_rise:.2} s"
+        legacy_rise, 1.2,
+        "the legacy scheme became unstable at t = {legacy_rise:.2} s"
     );
     let windows = ((book_rise + 1e-9) / 0.1).floor() as usize;
     eprintln!("book preset: unstable from t = {book_rise:.3} s (1.2: not before); comparing {windows} windows of 0.1 s");
     assert!(windows >= 10, "the book preset went unstable before 1.0 s");
     let names = ["front", "column height", "kinetic energy"];
-    let (default_means, book_means) = (window_means(&default), window_means(&book));
+    let (legacy_means, book_means) = (window_means(&legacy), window_means(&book));
     for q in 0..3 {
-        let before_impact = default[..40]
+        let before_impact = legacy[..40]
             .iter()
             .zip(&book[..40])
             .map(|(d, b)| (d[q] - b[q]).abs() / b[q].abs())
@@ -184,7 +185,7 @@ fn stabilisation_leaves_the_flow_before_1_2_s_within_5_percent_of_the_book() {
             .iter()
             .map(|b| b[q].abs())
             .fold(0.0, f64::max);
-        let deviation = default_means[..windows]
+        let deviation = legacy_means[..windows]
             .iter()
             .zip(&book_means)
             .map(|(d, b)| (d[q] - b[q]).abs())
@@ -197,9 +198,9 @@ fn stabilisation_leaves_the_flow_before_1_2_s_within_5_percent_of_the_book() {
             0.1 * windows as f64,
             100.0 * deviation
         );
-        for (k, (d, b)) in default_means.iter().zip(&book_means).enumerate() {
+        for (k, (d, b)) in legacy_means.iter().zip(&book_means).enumerate() {
             eprintln!(
-                "    {:.1}-{:.1} s: default {:.5} book {:.5}",
+                "    {:.1}-{:.1} s: legacy {:.5} book {:.5}",
                 0.1 * k as f64,
                 0.1 * (k + 1) as f64,
                 d[q],

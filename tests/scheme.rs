@@ -4,7 +4,7 @@ mod common;
 
 use mps_core::case::{Case, SchemeOptions};
 use mps_core::measures::max_fluid_speed;
-use mps_core::pressure::{Preconditioner, PressureGradient, Solver, SolverWorkspace};
+use mps_core::pressure::{Preconditioner, Solver, SolverWorkspace};
 use mps_core::{ParticleKind, Simulation};
 
 fn book_case() -> Case {
@@ -164,16 +164,15 @@ fn results_are_bitwise_identical_for_any_thread_count() {
             "{solver:?} differs from one thread"
         );
     }
-    let mut case = book_case();
-    case.scheme = mps_core::case::SchemeOptions {
-        pressure_gradient: PressureGradient::Variational,
-        ..mps_core::case::SchemeOptions::DEFAULT
-    };
-    assert_eq!(
-        thread_count_that_differs(&case, 60),
-        None,
-        "the variational gradient differs from one thread"
-    );
+    for (name, scheme) in SchemeOptions::option_sets() {
+        let mut case = book_case();
+        case.scheme = scheme;
+        assert_eq!(
+            thread_count_that_differs(&case, 60),
+            None,
+            "option set {name} differs from one thread"
+        );
+    }
 }
 
 /// The multigrid on a system large enough for its loops to split across threads (2·10⁴ unknowns,
@@ -258,10 +257,10 @@ fn assert_hydrostatic_pressure(dimension: usize, result: (f64, f64, f64, f64)) -
     (max_speed, limit)
 }
 
-/// The shipped hydrostatic cases: their scheme options (variational gradient, number-density
-/// radius 3.1 l0, weakly compressible pressure equation: `cases/hydrostatic_2d.toml`,
-/// `_3d.toml`) hold still water: after settling, the bottom-row pressure within 5 % of ρgh and the
-/// fluid slower than 0.05·sqrt(g·H) (docs/validation.md §5).
+/// The default scheme (variational gradient, number-density radius 3.1 l0, weakly compressible
+/// pressure equation; the shipped `cases/hydrostatic_2d.toml` and `_3d.toml` state these options
+/// explicitly) holds still water: after settling, the bottom-row pressure within 5 % of ρgh and
+/// the fluid slower than 0.05·sqrt(g·H) (docs/validation.md).
 fn assert_still_water(dimension: usize, result: (f64, f64, f64, f64)) {
     let (max_speed, limit) = assert_hydrostatic_pressure(dimension, result);
     assert!(
@@ -270,69 +269,80 @@ fn assert_still_water(dimension: usize, result: (f64, f64, f64, f64)) {
     );
 }
 
+/// A shipped hydrostatic case, checked to carry the default scheme's options.
+fn default_hydrostatic(name: &str) -> Case {
+    let case = common::shipped_case(name);
+    assert_eq!(
+        case.scheme,
+        SchemeOptions::DEFAULT,
+        "{name} states the default's options"
+    );
+    case
+}
+
 #[test]
-fn still_water_settles_to_rho_g_h_2d() {
+fn default_scheme_still_water_settles_to_rho_g_h_2d() {
     assert_still_water(
         2,
-        hydrostatic::<2>(common::shipped_case("hydrostatic_2d.toml"), 2.0),
+        hydrostatic::<2>(default_hydrostatic("hydrostatic_2d.toml"), 2.0),
     );
 }
 
 #[test]
-fn still_water_settles_to_rho_g_h_3d() {
+fn default_scheme_still_water_settles_to_rho_g_h_3d() {
     assert_still_water(
         3,
-        hydrostatic::<3>(common::shipped_case("hydrostatic_3d.toml"), 3.0),
+        hydrostatic::<3>(default_hydrostatic("hydrostatic_3d.toml"), 3.0),
     );
 }
 
-/// A shipped hydrostatic case with the default scheme instead of its own options, over `end`
+/// A shipped hydrostatic case with the `legacy` scheme instead of its own options, over `end`
 /// seconds.
-fn default_scheme(name: &str, end: f64) -> Case {
+fn legacy_scheme(name: &str, end: f64) -> Case {
     let mut case = common::shipped_case(name);
-    case.scheme = SchemeOptions::DEFAULT;
+    case.scheme = SchemeOptions::LEGACY;
     case.end_time = end;
     case
 }
 
 #[test]
-fn default_scheme_hydrostatic_pressure_matches_rho_g_h_2d() {
+fn legacy_scheme_hydrostatic_pressure_matches_rho_g_h_2d() {
     assert_hydrostatic_pressure(
         2,
-        hydrostatic::<2>(default_scheme("hydrostatic_2d.toml", 1.5), 0.5),
+        hydrostatic::<2>(legacy_scheme("hydrostatic_2d.toml", 1.5), 0.5),
     );
 }
 
 #[test]
-fn default_scheme_hydrostatic_pressure_matches_rho_g_h_3d() {
+fn legacy_scheme_hydrostatic_pressure_matches_rho_g_h_3d() {
     assert_hydrostatic_pressure(
         3,
-        hydrostatic::<3>(default_scheme("hydrostatic_3d.toml", 1.0), 0.4),
+        hydrostatic::<3>(legacy_scheme("hydrostatic_3d.toml", 1.0), 0.4),
     );
 }
 
-/// Known failure, kept visible: in still water the default (and the book's) scheme's particle
+/// Known failure, kept visible: in still water the `legacy` (and the book's) scheme's particle
 /// motion grows exponentially through the whole tank from t ≈ 0.2 s while the fluid's centroid
 /// rises (energy is injected; max speed ≈ 0.4 m/s in 2D and 3D against the limit 0.05·sqrt(g·H)
 /// ≈ 0.07 m/s): the minimum-pressure gradient's background repulsion makes the square lattice's
 /// alternate-row shear mode unstable, and the disordered state it reaches keeps moving at about
 /// sqrt(2 g l0). The shipped cases' options hold it (tests above); see docs/validation.md §5.
 #[test]
-#[ignore = "known failure of the default scheme in still water: run with --ignored"]
-fn default_scheme_still_water_stays_still_2d() {
+#[ignore = "known failure of the legacy scheme in still water: run with --ignored"]
+fn legacy_scheme_still_water_stays_still_2d() {
     let (_, max_speed, limit) = report_hydrostatic(
         2,
-        hydrostatic::<2>(default_scheme("hydrostatic_2d.toml", 1.5), 0.5),
+        hydrostatic::<2>(legacy_scheme("hydrostatic_2d.toml", 1.5), 0.5),
     );
     assert!(max_speed < limit, "max speed {max_speed} m/s");
 }
 
 #[test]
-#[ignore = "known failure of the default scheme in still water: run with --ignored"]
-fn default_scheme_still_water_stays_still_3d() {
+#[ignore = "known failure of the legacy scheme in still water: run with --ignored"]
+fn legacy_scheme_still_water_stays_still_3d() {
     let (_, max_speed, limit) = report_hydrostatic(
         3,
-        hydrostatic::<3>(default_scheme("hydrostatic_3d.toml", 1.0), 0.4),
+        hydrostatic::<3>(legacy_scheme("hydrostatic_3d.toml", 1.0), 0.4),
     );
     assert!(max_speed < limit, "max speed {max_speed} m/s");
 }

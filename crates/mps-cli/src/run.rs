@@ -5,7 +5,8 @@ use anyhow::Context;
 use mps_core::case::Case;
 use mps_core::io::{FrameOutput, FrameWriter};
 use mps_core::pressure::Solver;
-use mps_core::run::{RunControl, StopReason};
+use mps_core::probes::ProbeOutput;
+use mps_core::run::{Observer, RunControl, StopReason};
 use mps_core::scheme::{Stage, StageProfile};
 use mps_core::{with_simulation, DynSimulation, ParticleKind, Simulation};
 
@@ -159,7 +160,22 @@ fn run_simulation<const D: usize>(
         stop: None,
         keep_going: options.keep_going,
     };
-    let outcome = mps_core::run::run(sim, &mut [&mut frames, &mut progress], &control);
+    let mut probes = (!case.probes.is_empty())
+        .then(|| {
+            ProbeOutput::create(
+                &folder,
+                &case.name,
+                &case.probes,
+                case.probe_interval,
+                case.spacing,
+            )
+        })
+        .transpose()?;
+    let mut observers: Vec<&mut dyn Observer<D>> = vec![&mut frames, &mut progress];
+    if let Some(p) = probes.as_mut() {
+        observers.push(p);
+    }
+    let outcome = mps_core::run::run(sim, &mut observers, &control);
     let reason = match outcome {
         Ok(reason) => reason,
         Err(error) => {

@@ -34,6 +34,39 @@ pub struct CaseFile {
     /// Runaway-guard limits.
     #[serde(default)]
     pub guard: GuardFile,
+    /// Probes.
+    #[serde(default)]
+    pub probes: ProbesFile,
+}
+
+/// `[probes]`.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbesFile {
+    /// Steps between rows (default 1).
+    pub interval: Option<u64>,
+    /// Pressure probes.
+    #[serde(default)]
+    pub pressure: Vec<PressureProbeFile>,
+}
+
+/// `[[probes.pressure]]`: at a `point`, or on a tank's wall face (`wall`, `height`, `across`).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PressureProbeFile {
+    /// Column name.
+    pub name: String,
+    /// The point \[m\].
+    pub point: Option<Vec<f64>>,
+    /// `"x_min"`, `"x_max"`, `"z_min"` or `"z_max"`: the face of that inner wall row.
+    pub wall: Option<String>,
+    /// Height above the floor face \[m\] (with `wall`).
+    pub height: Option<f64>,
+    /// 3D, with `wall`: the coordinate along the wall's other horizontal axis \[m\] (default the
+    /// inner box's centre).
+    pub across: Option<f64>,
+    /// Which tank (default 0).
+    pub tank: Option<usize>,
 }
 
 /// `[guard]`: limits of the runaway guard (`mps_core::run::RunawayGuard`).
@@ -64,13 +97,13 @@ pub struct PhysicsFile {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Preset {
-    /// The book's scheme plus the named stabilisation (see `docs/case-file.md`).
+    /// `legacy` plus the accuracy options (see `docs/case-file.md`).
     #[default]
     Default,
     /// The book's program exactly.
     Book,
-    /// The scheme that was the default before the accuracy options: the book's plus the bounded
-    /// weight and wall reflection (today identical to `default`).
+    /// The book's scheme plus the bounded weight and wall reflection (the default before the
+    /// accuracy options).
     Legacy,
 }
 

@@ -56,6 +56,10 @@ pub struct Case {
     pub output_fields: Vec<Field>,
     /// Runaway-guard limits.
     pub guard: crate::run::GuardOptions,
+    /// Pressure probes.
+    pub probes: Vec<crate::probes::PressureProbe>,
+    /// Steps between probe rows.
+    pub probe_interval: u64,
 }
 
 impl Case {

@@ -5,6 +5,7 @@ use super::geometry::{self, FluidBlock, FluidOverWall, Tank};
 use super::Case;
 use crate::error::CaseError;
 use crate::pressure::{Preconditioner, PressureGradient, PressureLaplacian, Solver, SourceTerm};
+use crate::probes::PressureProbe;
 use crate::run::GuardOptions;
 use crate::time::TimeStepping;
 use crate::weight::WeightSpec;
@@ -65,8 +66,73 @@ impl SchemeOptions {
         ..SchemeOptions::BOOK
     };
 
-    /// The default scheme (today the `legacy` one).
-    pub const DEFAULT: SchemeOptions = SchemeOptions::LEGACY;
+    /// The default scheme: `legacy` plus the options that hold still water still and bring the
+    /// wall-pressure noise down (`docs/method.md`, measured in `docs/validation.md`): the
+    /// variational pressure gradient over a number-density radius of 3.1 l0 and a weakly
+    /// compressible pressure equation (α = 5·10⁻⁷ 1/Pa: with the book's γ = 0.2 a sound speed
+    /// `sqrt(γ/(ρα))` = 20 m/s).
+    pub const DEFAULT: SchemeOptions = SchemeOptions {
+        radius_number_density: 3.1,
+        compressibility: 5.0e-7,
+        pressure_gradient: PressureGradient::Variational,
+        ..SchemeOptions::LEGACY
+    };
+
+    /// Named option sets: the presets and the candidates of the validation matrix
+    /// (`docs/validation.md`), each a preset with accuracy options on top. One list, so that
+    /// determinism tests and the matrix cover every scheme option.
+    pub fn option_sets() -> Vec<(&'static str, SchemeOptions)> {
+        let ecs = SchemeOptions {
+            source: SourceTerm::ErrorCompensating,
+            ..SchemeOptions::LEGACY
+        };
+        let ecs_hl = SchemeOptions {
+            laplacian: PressureLaplacian::HigherOrder,
+            ..ecs
+        };
+        vec![
+            ("book", SchemeOptions::BOOK),
+            ("legacy", SchemeOptions::LEGACY),
+            ("default", SchemeOptions::DEFAULT),
+            (
+                "hs",
+                SchemeOptions {
+                    source: SourceTerm::HigherOrder,
+                    ..SchemeOptions::LEGACY
+                },
+            ),
+            ("ecs", ecs),
+            ("ecs_hl", ecs_hl),
+            (
+                "ecs_hl_cmps",
+                SchemeOptions {
+                    pressure_gradient: PressureGradient::Cmps,
+                    ..ecs_hl
+                },
+            ),
+            (
+                "ecs_gc",
+                SchemeOptions {
+                    pressure_gradient: PressureGradient::Corrected,
+                    ..ecs
+                },
+            ),
+            (
+                "ecs_hl_gc",
+                SchemeOptions {
+                    pressure_gradient: PressureGradient::Corrected,
+                    ..ecs_hl
+                },
+            ),
+            (
+                "mixed_default",
+                SchemeOptions {
+                    source: SourceTerm::Mixed { relaxation: 0.01 },
+                    ..SchemeOptions::DEFAULT
+                },
+            ),
+        ]
+    }
 
     /// The options of a preset.
     pub fn preset(preset: Preset) -> SchemeOptions {
@@ -302,6 +368,111 @@ fn guard(file: GuardFile) -> Result<GuardOptions, CaseError> {
     })
 }
 
+fn probes(
+    file: &ProbesFile,
+    dimension: usize,
+    spacing: f64,
+    tanks: &[Tank],
+) -> Result<Vec<PressureProbe>, CaseError> {
+    let mut probes = Vec::new();
+    for (k, p) in file.pressure.iter().enumerate() {
+        let key = |name: &str| format!("probes.pressure[{k}].{name}");
+        if p.name.is_empty() || p.name.contains([',', '\n', '"']) {
+            return Err(CaseError::invalid(
+                key("name"),
+                &p.name,
+                "must be a non-empty CSV column name (no comma, quote or newline)",
+            ));
+        }
+        if probes.iter().any(|q: &PressureProbe| q.name == p.name) {
+            return Err(CaseError::invalid(
+                key("name"),
+                &p.name,
+                "is used by another probe",
+            ));
+        }
+        let point = match (&p.point, &p.wall) {
+            (Some(point), None) => vector(&key("point"), point.clone(), dimension)?,
+            (None, Some(wall)) => {
+                let index = p.tank.unwrap_or(0);
+                let tank = tanks.get(index).ok_or_else(|| {
+                    CaseError::invalid(
+                        key("tank"),
+                        index,
+                        format!("there are {} tanks", tanks.len()),
+                    )
+                })?;
+                let axis = match wall.as_str() {
+                    "x_min" | "x_max" => 0,
+                    "z_min" | "z_max" if dimension == 3 => 2,
+                    _ => {
+                        return Err(CaseError::invalid(
+                            key("wall"),
+                            wall,
+                            "must be \"x_min\", \"x_max\" (or in 3D \"z_min\", \"z_max\")",
+                        ))
+                    }
+                };
+                let height = p.height.ok_or_else(|| {
+                    CaseError::invalid(
+                        key("height"),
+                        "missing",
+                        "a wall probe needs its height above the floor face",
+                    )
+                })?;
+                let height = non_negative(&key("height"), height)?;
+                let rows = tank.inner_wall_rows(spacing);
+                let face = if wall.ends_with("min") {
+                    rows[axis].0 + 0.5 * spacing
+                } else {
+                    rows[axis].1 - 0.5 * spacing
+                };
+                let mut point = vec![0.0; dimension];
+                point[axis] = face;
+                point[1] = rows[1].0 + 0.5 * spacing + height;
+                if dimension == 3 {
+                    let other = 2 - axis;
+                    point[other] = match p.across {
+                        Some(a) if a.is_finite() => a,
+                        Some(a) => {
+                            return Err(CaseError::invalid(key("across"), a, "must be finite"))
+                        }
+                        None => 0.5 * (tank.min[other] + tank.max[other]),
+                    };
+                }
+                point
+            }
+            _ => {
+                return Err(CaseError::invalid(
+                    key("point"),
+                    &p.point,
+                    "give either `point` or `wall` (with `height`), not both or neither",
+                ))
+            }
+        };
+        if p.wall.is_none() {
+            for (name, set) in [
+                ("height", p.height.is_some()),
+                ("across", p.across.is_some()),
+                ("tank", p.tank.is_some()),
+            ] {
+                if set {
+                    return Err(CaseError::invalid(
+                        key(name),
+                        "set",
+                        "applies to a wall probe (`wall = ...`) only",
+                    ));
+                }
+            }
+        }
+        probes.push(PressureProbe {
+            name: p.name.clone(),
+            point,
+        });
+    }
+    Ok(probes)
+}
+
 fn time_step(file: TimeStepFile) -> Result<TimeStepping, CaseError> {
     Ok(match file {
         TimeStepFile::Fixed { dt } => TimeStepping::Fixed {
@@ -429,12 +600,23 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         solver: solver(file.solver)?,
         time_step: time_step(file.time.step)?,
         end_time,
-        tanks,
         fluid,
         domain,
         output_folder,
         output_interval,
         output_fields: file.output.fields.unwrap_or_else(|| Field::ALL.to_vec()),
         guard: guard(file.guard)?,
+        probes: probes(&file.probes, dimension, spacing, &tanks)?,
+        probe_interval: match file.probes.interval {
+            Some(0) => {
+                return Err(CaseError::invalid(
+                    "probes.interval",
+                    0,
+                    "must be at least 1 step",
+                ))
+            }
+            interval => interval.unwrap_or(1),
+        },
+        tanks,
     })
 }

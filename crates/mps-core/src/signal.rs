@@ -1,0 +1,176 @@
+//! Measures of a sampled time series (a pressure probe's, an experiment's), defined once for the
+//! validation matrix and the tests.
+//!
+//! - **fluctuation**: average the signal into bins of `width` (bin `k` holds `[k·width, (k+1)·width)`),
+//!   subtract the centred moving mean over bins `k−5 … k+5`, and take the standard deviation of the
+//!   remainder over the bins whose centre lies in the window (bins whose 11-bin neighbourhood has an
+//!   empty bin are left out);
+//! - **plateau**: the mean of the samples in the window;
+//! - **impact time**: the first sample time with a value above a threshold;
+//! - **first peak**: the largest value within a span after a time.
+//!
+//! NaN samples (a probe with no particle in range) are skipped everywhere.
+
+/// Bins on each side of the centred moving mean of [`fluctuation`].
+pub const MOVING_MEAN_HALF_WIDTH: usize = 5;
+
+/// Means of `values` in bins of `width` from time 0: `(bin centres, means)`; an empty bin's mean
+/// is NaN.
+pub fn bin_average(times: &[f64], values: &[f64], width: f64) -> (Vec<f64>, Vec<f64>) {
+    let last = times.iter().copied().fold(0.0f64, f64::max);
+    let bins = (last / width).floor() as usize + 1;
+    let (mut sum, mut count) = (vec![0.0; bins], vec![0usize; bins]);
+    for (&t, &v) in times.iter().zip(values) {
+        if t >= 0.0 && v.is_finite() {
+            let k = ((t / width).floor() as usize).min(bins - 1);
+            sum[k] += v;
+            count[k] += 1;
+        }
+    }
+    let centres = (0..bins).map(|k| (k as f64 + 0.5) * width).collect();
+    let means = sum
+        .iter()
+        .zip(&count)
+        .map(|(&s, &c)| if c > 0 { s / c as f64 } else { f64::NAN })
+        .collect();
+    (centres, means)
+}
+
+/// The fluctuation of the signal over `window` (see the module doc); NaN with no complete bin.
+pub fn fluctuation(times: &[f64], values: &[f64], width: f64, window: (f64, f64)) -> f64 {
+    let (centres, means) = bin_average(times, values, width);
+    let h = MOVING_MEAN_HALF_WIDTH;
+    let residuals: Vec<f64> = (h..means.len().saturating_sub(h))
+        .filter(|&k| centres[k] >= window.0 && centres[k] <= window.1)
+        .filter_map(|k| {
+            let around = &means[k - h..=k + h];
+            around
+                .iter()
+                .all(|m| m.is_finite())
+                .then(|| means[k] - around.iter().sum::<f64>() / around.len() as f64)
+        })
+        .collect();
+    standard_deviation(&residuals)
+}
+
+/// Population standard deviation (NaN when empty).
+fn standard_deviation(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return f64::NAN;
+    }
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+/// Mean of the samples with time in `window` (NaN when none).
+pub fn plateau(times: &[f64], values: &[f64], window: (f64, f64)) -> f64 {
+    let inside: Vec<f64> = times
+        .iter()
+        .zip(values)
+        .filter(|(&t, v)| t >= window.0 && t <= window.1 && v.is_finite())
+        .map(|(_, &v)| v)
+        .collect();
+    if inside.is_empty() {
+        f64::NAN
+    } else {
+        inside.iter().sum::<f64>() / inside.len() as f64
+    }
+}
+
+/// The first time at which the value exceeds `threshold`.
+pub fn impact_time(times: &[f64], values: &[f64], threshold: f64) -> Option<f64> {
+    times
+        .iter()
+        .zip(values)
+        .find(|(_, &v)| v > threshold)
+        .map(|(&t, _)| t)
+}
+
+/// The largest value with time in `[from, from + span]`, with its time.
+pub fn first_peak(times: &[f64], values: &[f64], from: f64, span: f64) -> Option<(f64, f64)> {
+    times
+        .iter()
+        .zip(values)
+        .filter(|(&t, v)| t >= from && t <= from + span && v.is_finite())
+        .map(|(&t, &v)| (t, v))
+        .fold(None, |best: Option<(f64, f64)>, (t, v)| match best {
+            Some((_, b)) if b >= v => best,
+            _ => Some((t, v)),
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fluctuation_removes_a_slow_trend_and_keeps_fast_noise() {
+        let dt = 1e-4;
+        let times: Vec<f64> = (0..20_000).map(|k| k as f64 * dt).collect();
+        // A ramp plus a slow wave: fully removed by the 11-bin moving mean (a linear trend exactly).
+        let slow: Vec<f64> = times.iter().map(|&t| 3.0 + 2.0 * t).collect();
+        assert!(fluctuation(&times, &slow, 1e-3, (0.1, 1.9)) < 1e-12);
+        // Bins alternating ±1: the 11 bins around bin k hold five of its sign and six of the other,
+        // so the moving mean is ∓1/11 and the residuals are ±12/11.
+        let noisy: Vec<f64> = times
+            .iter()
+            .map(|&t| {
+                if ((t / 1e-3).floor() as i64) % 2 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                }
+            })
+            .collect();
+        let f = fluctuation(&times, &noisy, 1e-3, (0.1, 1.9));
+        assert!((f - 12.0 / 11.0).abs() < 1e-9, "{f}");
+        // NaN samples are skipped; a window with no data gives NaN.
+        assert!(fluctuation(&times, &vec![f64::NAN; times.len()], 1e-3, (0.1, 1.9)).is_nan());
+    }
+
+    #[test]
+    fn plateau_impact_and_peak() {
+        let times = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let values = [0.0, 0.1, 5.0, 2.0, f64::NAN];
+        assert_eq!(plateau(&times, &values, (2.0, 4.0)), 3.5);
+        assert_eq!(impact_time(&times, &values, 0.05), Some(1.0));
+        assert_eq!(impact_time(&times, &values, 10.0), None);
+        assert_eq!(first_peak(&times, &values, 1.0, 2.0), Some((2.0, 5.0)));
+    }
+}
+
+/// The wall-sensor measures of a dam break, in units of `ρgH` and `T = t·sqrt(g/H)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorMeasures {
+    /// [`fluctuation`] over `T ∈ [3.5, 5.5]` of 1 ms bins, / ρgH.
+    pub fluctuation: f64,
+    /// [`plateau`] over `T ∈ [3.5, 5.5]`, / ρgH.
+    pub plateau: f64,
+    /// First `T` with `p > 0.2 ρgH`.
+    pub impact: Option<f64>,
+    /// Largest `p/ρgH` within 0.2 in `T` after the impact, with its `T`.
+    pub peak: Option<(f64, f64)>,
+}
+
+/// The window of [`SensorMeasures::fluctuation`] and [`SensorMeasures::plateau`] in `T`.
+pub const SENSOR_WINDOW: (f64, f64) = (3.5, 5.5);
+
+impl SensorMeasures {
+    /// The measures of a pressure series `pressure` \[Pa\] at `times` \[s\] for a column of
+    /// height `height` \[m\].
+    pub fn of(times: &[f64], pressure: &[f64], density: f64, gravity: f64, height: f64) -> Self {
+        let scale = (gravity / height).sqrt();
+        let big_t: Vec<f64> = times.iter().map(|t| t * scale).collect();
+        let p: Vec<f64> = pressure
+            .iter()
+            .map(|p| p / (density * gravity * height))
+            .collect();
+        let impact = impact_time(&big_t, &p, 0.2);
+        SensorMeasures {
+            fluctuation: fluctuation(&big_t, &p, 1e-3 * scale, SENSOR_WINDOW),
+            plateau: plateau(&big_t, &p, SENSOR_WINDOW),
+            impact,
+            peak: impact.and_then(|t| first_peak(&big_t, &p, t, 0.2)),
+        }
+    }
+}
