@@ -373,3 +373,80 @@ fn a_blown_up_run_fails_with_a_diagnostic_frame() {
     assert_eq!(cli(&keep), 0);
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn accuracy_options_guard_and_probes_parse_and_bad_values_name_their_key() {
+    use mps_core::case::{Preset, SchemeOptions};
+    use mps_core::pressure::{PressureGradient, PressureLaplacian, SourceTerm};
+    let parse = |extra: &str| Case::from_toml(&format!("{GOOD}{extra}"), "good", Path::new("."));
+    let legacy = parse("[scheme]\npreset = \"legacy\"\n").unwrap();
+    assert_eq!(
+        (legacy.preset, legacy.scheme),
+        (Preset::Legacy, SchemeOptions::LEGACY)
+    );
+    let options = parse(
+        "[scheme]\nsource = { kind = \"error_compensating\" }\nlaplacian = \"higher_order\"\npressure_gradient = \"corrected\"\n",
+    )
+    .unwrap()
+    .scheme;
+    assert_eq!(options.source, SourceTerm::ErrorCompensating {});
+    assert_eq!(options.laplacian, PressureLaplacian::HigherOrder);
+    assert_eq!(options.pressure_gradient, PressureGradient::Corrected);
+    let hs = error_of(&format!(
+        "{GOOD}[scheme]\nsource = {{ kind = \"higher_order\", relaxation = 0.2 }}\n"
+    ));
+    assert!(hs.contains("relaxation"), "HS has no relaxation: {hs}");
+    // Probes: a wall probe on the face of the right wall, 3 mm above the floor face.
+    let probes = parse(
+        "[[probes.pressure]]\nname = \"s1\"\nwall = \"x_max\"\nheight = 0.003\n[[probes.pressure]]\nname = \"p\"\npoint = [0.1, 0.05]\n",
+    )
+    .unwrap()
+    .probes;
+    // l0 = 0.025, tank max x 0.5: inner wall row at 0.525, face at 0.5125; floor face at 0.0125.
+    assert!(
+        (probes[0].point[0] - 0.5125).abs() < 1e-12,
+        "{:?}",
+        probes[0]
+    );
+    assert!(
+        (probes[0].point[1] - 0.0155).abs() < 1e-12,
+        "{:?}",
+        probes[0]
+    );
+    assert_eq!(probes[1].point, vec![0.1, 0.05]);
+    for (extra, key) in [
+        (
+            "[[probes.pressure]]\nname = \"a\"\nwall = \"y_max\"\nheight = 0.0\n",
+            "probes.pressure[0].wall",
+        ),
+        (
+            "[[probes.pressure]]\nname = \"a\"\nwall = \"x_min\"\n",
+            "probes.pressure[0].height",
+        ),
+        (
+            "[[probes.pressure]]\nname = \"a\"\n",
+            "probes.pressure[0].point",
+        ),
+        (
+            "[[probes.pressure]]\nname = \"a,b\"\npoint = [0.1, 0.1]\n",
+            "probes.pressure[0].name",
+        ),
+        (
+            "[[probes.pressure]]\nname = \"a\"\npoint = [0.1, 0.1]\nheight = 0.1\n",
+            "probes.pressure[0].height",
+        ),
+        ("[probes]\ninterval = 0\n", "probes.interval"),
+        ("[guard]\nmax_speed = -1.0\n", "guard.max_speed"),
+        (
+            "[guard]\nmax_ghost_fraction = 1.5\n",
+            "guard.max_ghost_fraction",
+        ),
+        (
+            "[guard]\nmax_density_ratio = 0.0\n",
+            "guard.max_density_ratio",
+        ),
+    ] {
+        let message = error_of(&format!("{GOOD}{extra}"));
+        assert!(message.contains(key), "{extra}: {message}");
+    }
+}

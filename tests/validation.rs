@@ -9,6 +9,7 @@ mod common;
 
 use mps_core::case::Case;
 use mps_core::measures::front_position;
+use mps_core::signal::mean_relative_error;
 use mps_core::Simulation;
 
 const A: f64 = 0.05715;
@@ -30,26 +31,15 @@ fn simulated_front(case: &Case) -> Vec<(f64, f64)> {
     curve
 }
 
-fn interpolate(curve: &[(f64, f64)], t: f64) -> f64 {
-    let k = curve.partition_point(|p| p.0 < t).clamp(1, curve.len() - 1);
-    let ((t0, z0), (t1, z1)) = (curve[k - 1], curve[k]);
-    z0 + (z1 - z0) * (t - t0) / (t1 - t0)
-}
-
 /// Mean relative front error over the experimental points with T in [0.4, 3.0], with the simulated
 /// time shifted by `shift` (Z_sim evaluated at T − shift).
 fn mean_error(curve: &[(f64, f64)], shift: f64) -> f64 {
     let points: Vec<(f64, f64)> = common::csv_rows("martin_moyce_1952_n2_front.csv")
         .iter()
         .map(|r| (r[0].parse().unwrap(), r[1].parse().unwrap()))
-        .filter(|&(t, _): &(f64, f64)| (0.4..=3.0).contains(&t))
         .collect();
-    assert!(points.len() >= 10);
-    points
-        .iter()
-        .map(|&(t, z)| (interpolate(curve, t - shift) - z).abs() / z)
-        .sum::<f64>()
-        / points.len() as f64
+    assert!(points.iter().filter(|p| (0.4..=3.0).contains(&p.0)).count() >= 10);
+    mean_relative_error(curve, &points, (0.4, 3.0), shift)
 }
 
 fn report(case: &Case) -> f64 {

@@ -174,3 +174,30 @@ impl SensorMeasures {
         }
     }
 }
+
+/// Linear interpolation of a curve `(t, y)` sorted by `t` at `t` (end segments extrapolate).
+pub fn interpolate(curve: &[(f64, f64)], t: f64) -> f64 {
+    let k = curve.partition_point(|p| p.0 < t).clamp(1, curve.len() - 1);
+    let ((t0, y0), (t1, y1)) = (curve[k - 1], curve[k]);
+    y0 + (y1 - y0) * (t - t0) / (t1 - t0)
+}
+
+/// Mean of `|y_sim(t − shift) − y|/y` over the reference points `(t, y)` with `t` in `window`
+/// (NaN when none): the front and height errors against Martin & Moyce, with the simulated time
+/// shifted by `shift` (a release delay of the experiment).
+pub fn mean_relative_error(
+    curve: &[(f64, f64)],
+    reference: &[(f64, f64)],
+    window: (f64, f64),
+    shift: f64,
+) -> f64 {
+    let inside: Vec<&(f64, f64)> = reference
+        .iter()
+        .filter(|(t, _)| *t >= window.0 && *t <= window.1)
+        .collect();
+    inside
+        .iter()
+        .map(|&&(t, y)| (interpolate(curve, t - shift) - y).abs() / y)
+        .sum::<f64>()
+        / inside.len() as f64
+}

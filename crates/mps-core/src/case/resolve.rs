@@ -83,7 +83,7 @@ impl SchemeOptions {
     /// determinism tests and the matrix cover every scheme option.
     pub fn option_sets() -> Vec<(&'static str, SchemeOptions)> {
         let ecs = SchemeOptions {
-            source: SourceTerm::ErrorCompensating,
+            source: SourceTerm::ErrorCompensating {},
             ..SchemeOptions::LEGACY
         };
         let ecs_hl = SchemeOptions {
@@ -97,7 +97,7 @@ impl SchemeOptions {
             (
                 "hs",
                 SchemeOptions {
-                    source: SourceTerm::HigherOrder,
+                    source: SourceTerm::HigherOrder {},
                     ..SchemeOptions::LEGACY
                 },
             ),

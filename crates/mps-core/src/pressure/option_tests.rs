@@ -92,7 +92,7 @@ fn rate_is_the_time_derivative_of_the_number_density<const D: usize>() {
         start_density: &start_density,
         start_rate: &start_rate,
     };
-    SourceTerm::HigherOrder.evaluate(&inputs, |_| true, &mut scratch, &mut b);
+    SourceTerm::HigherOrder {}.evaluate(&inputs, |_| true, &mut scratch, &mut b);
     for &i in &interior {
         assert!((rate[i] - expected).abs() < 1e-9 * expected, "{}", rate[i]);
         assert!(
@@ -102,7 +102,7 @@ fn rate_is_the_time_derivative_of_the_number_density<const D: usize>() {
         );
     }
     // ECS adds |e| k + |k| e with e = 0.02, k = −0.5: 0.02·(−0.5) + 0.5·0.02 = 0.
-    SourceTerm::ErrorCompensating.evaluate(&inputs, |_| true, &mut scratch, &mut b);
+    SourceTerm::ErrorCompensating {}.evaluate(&inputs, |_| true, &mut scratch, &mut b);
     for &i in &interior {
         assert!(
             (b[i] - expected / (n0 * dt)).abs() < 1e-9 * b[i],
@@ -116,7 +116,7 @@ fn rate_is_the_time_derivative_of_the_number_density<const D: usize>() {
         start_rate: &start_rate,
         ..inputs
     };
-    SourceTerm::ErrorCompensating.evaluate(&inputs, |_| true, &mut scratch, &mut b);
+    SourceTerm::ErrorCompensating {}.evaluate(&inputs, |_| true, &mut scratch, &mut b);
     for &i in &interior {
         let want = (expected + 0.02) / (n0 * dt);
         assert!(

@@ -35,7 +35,7 @@ pub enum SourceTerm {
     /// # References
     /// Khayyer, A. & Gotoh, H. (2009), Modified Moving Particle Semi-implicit methods for the
     /// prediction of 2D wave impact pressure, *Coastal Engineering* 56, 419–440.
-    HigherOrder,
+    HigherOrder {},
     /// The higher-order source plus the error-compensating source (ECS):
     /// `b_i = ((Dn_i/Dt)* + E_i)/(n⁰ Δt)`,
     /// `E_i = |(n_i − n⁰)/n⁰| (Dn_i/Dt) + |Dn_i/Dt| (n_i − n⁰)/n⁰` with `n_i` and `Dn_i/Dt` at the
@@ -45,7 +45,7 @@ pub enum SourceTerm {
     /// # References
     /// Khayyer, A. & Gotoh, H. (2011), Enhancement of stability and accuracy of the moving particle
     /// semi-implicit method, *J. Comput. Phys.* 230, 3093–3118.
-    ErrorCompensating,
+    ErrorCompensating {},
 }
 
 /// What the source terms read.
@@ -84,14 +84,14 @@ impl SourceTerm {
             SourceTerm::NumberDensity { relaxation } | SourceTerm::Mixed { relaxation } => {
                 Some(relaxation)
             }
-            SourceTerm::HigherOrder | SourceTerm::ErrorCompensating => None,
+            SourceTerm::HigherOrder {} | SourceTerm::ErrorCompensating {} => None,
         }
     }
 
     /// Whether the source reads the state at the start of the step
     /// ([`SourceInputs::start_density`], [`SourceInputs::start_rate`]).
     pub fn needs_start_state(&self) -> bool {
-        matches!(self, SourceTerm::ErrorCompensating)
+        matches!(self, SourceTerm::ErrorCompensating {})
     }
 
     /// `b_i` for every `i` with `target(i)` (0 elsewhere). `scratch` holds the divergence or
@@ -128,7 +128,7 @@ impl SourceTerm {
                 let divergence = &scratch[..];
                 fill(out, &|i| -divergence[i] / dt + density_part(relaxation, i));
             }
-            SourceTerm::HigherOrder | SourceTerm::ErrorCompensating => {
+            SourceTerm::HigherOrder {} | SourceTerm::ErrorCompensating {} => {
                 operators::number_density_rate(
                     x.position,
                     x.velocity,
@@ -139,7 +139,7 @@ impl SourceTerm {
                     scratch,
                 );
                 let rate = &scratch[..];
-                if *self == SourceTerm::HigherOrder {
+                if *self == (SourceTerm::HigherOrder {}) {
                     fill(out, &|i| rate[i] / (n0 * dt));
                 } else {
                     fill(out, &|i| {

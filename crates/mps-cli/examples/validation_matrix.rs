@@ -1,0 +1,386 @@
+//! The validation matrix of the scheme option sets (`SchemeOptions::option_sets`): Lobovsky et al.
+//! (2014) wall pressure at H/l0 = 30 (and 60 with `--fine`) and with Δt halved, still water,
+//! Martin & Moyce (1952) front and column height, and the thesis case (robustness, energy, cost).
+//! Writes `docs/validation-matrix.md` (or the path after `--out`).
+//!
+//! `cargo run --release --example validation_matrix -- [--fine] [--out FILE] [--only NAME,...]`
+
+use mps_core::case::{Case, SchemeOptions};
+use mps_core::measures::{column_height, front_position, max_fluid_speed, mechanical_energy};
+use mps_core::probes::probe_pressure;
+use mps_core::signal::{mean_relative_error, SensorMeasures};
+use mps_core::{ParticleKind, Simulation, Vector};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+const LOBOVSKY_H: f64 = 0.3;
+const MM_A: f64 = 0.05715;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn case(name: &str, scheme: SchemeOptions) -> Case {
+    let mut case = Case::from_path(&root().join("cases").join(name)).expect("shipped case");
+    case.scheme = scheme;
+    case
+}
+
+fn data(name: &str) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(root().join("tests/data").join(name))
+        .expect("test data")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect()
+}
+
+/// Steps `sim` to its end, calling `each` after every step; the guard's message if it trips.
+fn run<const D: usize>(
+    sim: &mut Simulation<D>,
+    mut each: impl FnMut(&Simulation<D>),
+) -> Option<String> {
+    while !sim.finished() {
+        if let Err(e) = sim.step().and_then(|_| sim.check_guard()) {
+            return Some(e.to_string());
+        }
+        each(sim);
+    }
+    None
+}
+
+/// Measures of the four Lobovsky sensors, or the guard's trip.
+fn lobovsky(
+    file: &str,
+    scheme: SchemeOptions,
+    halve_dt: bool,
+) -> Result<Vec<SensorMeasures>, String> {
+    let mut c = case(file, scheme);
+    c.end_time = 5.6 / (9.81 / LOBOVSKY_H).sqrt();
+    if halve_dt {
+        if let mps_core::time::TimeStepping::Fixed { dt } = c.time_step {
+            c.time_step = mps_core::time::TimeStepping::Fixed { dt: dt / 2.0 };
+        }
+    }
+    let points: Vec<Vector<2>> = c
+        .probes
+        .iter()
+        .map(|p| Vector::<2>::new(p.point[0], p.point[1]))
+        .collect();
+    let mut sim = Simulation::<2>::from_case(&c);
+    let mut times = vec![0.0];
+    let mut series = vec![vec![0.0]; points.len()];
+    let l0 = c.spacing;
+    if let Some(trip) = run(&mut sim, |s| {
+        times.push(s.time());
+        for (k, p) in points.iter().enumerate() {
+            series[k].push(probe_pressure(s.particles(), p, l0));
+        }
+    }) {
+        return Err(trip);
+    }
+    Ok(series
+        .iter()
+        .map(|p| SensorMeasures::of(&times, p, c.density, 9.81, LOBOVSKY_H))
+        .collect())
+}
+
+/// Still water (`cases/hydrostatic_2d.toml` with the scheme), `end` seconds: max speed after 1 s
+/// [m/s], bottom-row time-mean error and noise (% of ρgH), surface drift (l0), mean `n*/n⁰ − 1` of
+/// inner fluid at the end (%).
+struct Still {
+    speed: f64,
+    limit: f64,
+    error: f64,
+    noise: f64,
+    drift: f64,
+    density: f64,
+}
+
+fn still(scheme: SchemeOptions, end: f64) -> Result<Still, String> {
+    let mut c = case("hydrostatic_2d.toml", scheme);
+    c.end_time = end;
+    let l0 = c.spacing;
+    let mut sim = Simulation::<2>::from_case(&c);
+    let fluid: Vec<usize> = (0..sim.particles().len())
+        .filter(|&i| sim.particles().kind[i] == ParticleKind::Fluid)
+        .collect();
+    let y = |s: &Simulation<2>, i: usize| s.particles().position[i][1];
+    let bottom = fluid
+        .iter()
+        .map(|&i| y(&sim, i))
+        .fold(f64::INFINITY, f64::min);
+    let top = fluid
+        .iter()
+        .map(|&i| y(&sim, i))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let height = top - bottom + l0;
+    let rho_g_h = c.density * 9.8 * (top + 0.5 * l0 - bottom);
+    let row: Vec<usize> = fluid
+        .iter()
+        .copied()
+        .filter(|&i| (y(&sim, i) - bottom).abs() < 0.01 * l0)
+        .collect();
+    let surface = |s: &Simulation<2>| {
+        // Mean height of the highest fluid particle per column (the surface row).
+        let mut columns = std::collections::BTreeMap::new();
+        for &i in &fluid {
+            let key = (s.particles().position[i][0] / l0).round() as i64;
+            let e = columns.entry(key).or_insert(f64::NEG_INFINITY);
+            *e = f64::max(*e, y(s, i));
+        }
+        columns.values().sum::<f64>() / columns.len() as f64
+    };
+    let initial_surface = surface(&sim);
+    let (mut means, mut speed) = (Vec::new(), 0.0f64);
+    if let Some(trip) = run(&mut sim, |s| {
+        if s.time() >= 1.0 {
+            speed = speed.max(max_fluid_speed(s.particles()));
+            means.push(
+                row.iter().map(|&i| s.particles().pressure[i]).sum::<f64>() / row.len() as f64,
+            );
+        }
+    }) {
+        return Err(trip);
+    }
+    let mean = means.iter().sum::<f64>() / means.len() as f64;
+    let noise = (means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / means.len() as f64).sqrt();
+    let n0 = sim.parameters().reference.n0_density;
+    let inner: Vec<usize> = fluid
+        .iter()
+        .copied()
+        .filter(|&i| !sim.particles().surface[i])
+        .collect();
+    let density = inner
+        .iter()
+        .map(|&i| sim.particles().number_density[i] / n0 - 1.0)
+        .sum::<f64>()
+        / inner.len() as f64;
+    Ok(Still {
+        speed,
+        limit: 0.05 * (9.8 * height).sqrt(),
+        error: 100.0 * (mean - rho_g_h) / rho_g_h,
+        noise: 100.0 * noise / rho_g_h,
+        drift: (surface(&sim) - initial_surface) / l0,
+        density: 100.0 * density,
+    })
+}
+
+/// Martin & Moyce at `a/l0`: front error raw and shifted (+0.175) over T ∈ [0.4, 3], height error
+/// over τ ∈ [0.4, 2.6] (%).
+fn martin_moyce(scheme: SchemeOptions, ratio: f64) -> Result<[f64; 3], String> {
+    let mut c = case("martin_moyce_2d.toml", scheme);
+    c.spacing = MM_A / ratio;
+    c.end_time = 3.1 / (2.0 * 9.8 / MM_A).sqrt();
+    let l0 = c.spacing;
+    let rows = c.tanks[0].inner_wall_rows(l0);
+    let mut sim = Simulation::<2>::from_case(&c);
+    let (front_scale, height_scale) = ((2.0 * 9.8 / MM_A).sqrt(), (9.8 / MM_A).sqrt());
+    let (mut front, mut height) = (vec![(0.0, 1.0)], vec![(0.0, 1.0)]);
+    if let Some(trip) = run(&mut sim, |s| {
+        let p = s.particles();
+        front.push((
+            s.time() * front_scale,
+            front_position(p, 2.1 * l0, rows[0].0) / MM_A,
+        ));
+        // η over n²a = 2a (the column rule's centre distance from the floor row is the distance
+        // from the floor face to the surface, `mps_core::measures`).
+        let eta = column_height(p, 2.1 * l0, l0, rows[0].0, rows[1].0);
+        height.push((s.time() * height_scale, eta / (2.0 * MM_A)));
+    }) {
+        return Err(trip);
+    }
+    let pairs = |rows: Vec<Vec<f64>>| rows.iter().map(|r| (r[0], r[1])).collect::<Vec<_>>();
+    let fronts = pairs(data("martin_moyce_1952_n2_front.csv"));
+    let heights = pairs(data("martin_moyce_1952_n2_height.csv"));
+    Ok([
+        100.0 * mean_relative_error(&front, &fronts, (0.4, 3.0), 0.0),
+        100.0 * mean_relative_error(&front, &fronts, (0.4, 3.0), 0.175),
+        100.0 * mean_relative_error(&height, &heights, (0.4, 2.6), 0.0),
+    ])
+}
+
+/// The thesis case to 2 s: max fluid speed, largest rise of the mechanical energy over 0.05 s (%),
+/// ghosts, wall time per step (ms, on the pool the matrix runs on).
+fn thesis(scheme: SchemeOptions) -> Result<[f64; 4], String> {
+    let c = case("dam_break_2d.toml", scheme);
+    let l0 = c.spacing;
+    let mut sim = Simulation::<2>::from_case(&c);
+    let energy = |s: &Simulation<2>| {
+        mechanical_energy(s.particles(), c.density, l0, &s.parameters().gravity)
+    };
+    let (mut speed, mut rise, mut last) = (0.0f64, f64::NEG_INFINITY, energy(&sim));
+    let clock = Instant::now();
+    if let Some(trip) = run(&mut sim, |s| {
+        speed = speed.max(max_fluid_speed(s.particles()));
+        if s.step_count() % 50 == 0 {
+            let e = energy(s);
+            rise = rise.max(100.0 * (e - last) / last.abs());
+            last = e;
+        }
+    }) {
+        return Err(trip);
+    }
+    let per_step = 1e3 * clock.elapsed().as_secs_f64() / sim.step_count() as f64;
+    Ok([speed, rise, sim.statistics().ghosts as f64, per_step])
+}
+
+struct Row {
+    name: &'static str,
+    coarse: Result<Vec<SensorMeasures>, String>,
+    half: Result<Vec<SensorMeasures>, String>,
+    fine: Option<Result<Vec<SensorMeasures>, String>>,
+    still: Result<Still, String>,
+    mm: Vec<(f64, Result<[f64; 3], String>)>,
+    thesis: Result<[f64; 4], String>,
+}
+
+fn trip(e: &str) -> String {
+    format!(
+        "guard trip: {}",
+        e.split(": the run has").next().unwrap_or(e)
+    )
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let fine = args.iter().any(|a| a == "--fine");
+    let out = args
+        .iter()
+        .position(|a| a == "--out")
+        .map(|k| PathBuf::from(&args[k + 1]))
+        .unwrap_or_else(|| root().join("docs/validation-matrix.md"));
+    let only: Option<Vec<String>> = args
+        .iter()
+        .position(|a| a == "--only")
+        .map(|k| args[k + 1].split(',').map(str::to_owned).collect());
+    let sets: Vec<_> = SchemeOptions::option_sets()
+        .into_iter()
+        .filter(|(n, _)| only.as_ref().is_none_or(|o| o.iter().any(|x| x == n)))
+        .collect();
+    let started = Instant::now();
+    let rows: Vec<Row> = sets
+        .par_iter()
+        .map(|&(name, scheme)| {
+            eprintln!("{name} …");
+            let ratios: &[f64] = if fine {
+                &[10.0, 20.0, 40.0]
+            } else {
+                &[10.0, 20.0]
+            };
+            Row {
+                name,
+                coarse: lobovsky("lobovsky_2d.toml", scheme, false),
+                half: lobovsky("lobovsky_2d.toml", scheme, true),
+                fine: fine.then(|| lobovsky("lobovsky_2d_fine.toml", scheme, false)),
+                still: still(scheme, 4.0),
+                mm: ratios
+                    .iter()
+                    .map(|&r| (r, martin_moyce(scheme, r)))
+                    .collect(),
+                thesis: thesis(scheme),
+            }
+        })
+        .collect();
+    let mut t = String::new();
+    let _ = writeln!(t, "# Validation matrix of the scheme option sets\n");
+    let _ = writeln!(t, "Generated by `cargo run --release --example validation_matrix{}` ({:.0} s on this machine's 2 cores); do not edit by hand. The option sets are `SchemeOptions::option_sets()` (`docs/method.md`); every run uses the runaway guard, and a trip is recorded instead of figures. Measures: `mps_core::signal` and `docs/validation.md`.\n", if fine { " -- --fine" } else { "" }, started.elapsed().as_secs_f64());
+    let _ = writeln!(
+        t,
+        "## Lobovsky et al. (2014), H = 0.3 m: wall sensors 1–4\n"
+    );
+    let _ = writeln!(t, "Fluctuation (1 ms bins minus their 11-bin centred mean, std over T ∈ [3.5, 5.5], / ρgH), plateau (mean over T ∈ [3.5, 5.5], / ρgH), impact T (first p > 0.2 ρgH). Experiment (event 5, the same code on its CSV): fluctuation 0.0029 / 0.0043 / 0.0130 / 0.0035, plateau 0.671 / 0.662 / 0.589 / 0.520, impact 2.444 / 2.460 / 2.518 / 2.823. Targets: fluctuation ≤ 0.1, plateau within 15 %, impact within 0.1; with Δt halved the fluctuation changes by < 20 % and the plateau by < 5 %.\n");
+    let sensors = |m: &Result<Vec<SensorMeasures>, String>,
+                   f: &dyn Fn(&SensorMeasures) -> String| match m {
+        Ok(v) => v.iter().map(f).collect::<Vec<_>>().join(" / "),
+        Err(e) => trip(e),
+    };
+    let _ = writeln!(
+        t,
+        "| set | H/l0 | Δt | fluctuation | plateau | impact T |\n|---|---|---|---|---|---|"
+    );
+    for r in &rows {
+        let mut runs = vec![("30", "1 ms", &r.coarse), ("30", "0.5 ms", &r.half)];
+        if let Some(f) = &r.fine {
+            runs.push(("60", "0.5 ms", f));
+        }
+        for (res, dt, m) in runs {
+            let _ = writeln!(
+                t,
+                "| {} | {res} | {dt} | {} | {} | {} |",
+                r.name,
+                sensors(m, &|s| format!("{:.3}", s.fluctuation)),
+                sensors(m, &|s| format!("{:.3}", s.plateau)),
+                sensors(m, &|s| s.impact.map_or("–".into(), |x| format!("{x:.3}"))),
+            );
+        }
+    }
+    let _ = writeln!(t, "\nΔt halved, change of sensor 1's fluctuation and plateau:\n\n| set | fluctuation | plateau |\n|---|---|---|");
+    for r in &rows {
+        if let (Ok(a), Ok(b)) = (&r.coarse, &r.half) {
+            let change = |x: f64, y: f64| format!("{:+.1} %", 100.0 * (y - x) / x);
+            let _ = writeln!(
+                t,
+                "| {} | {} | {} |",
+                r.name,
+                change(a[0].fluctuation, b[0].fluctuation),
+                change(a[0].plateau, b[0].plateau)
+            );
+        } else {
+            let _ = writeln!(t, "| {} | – | – |", r.name);
+        }
+    }
+    let _ = writeln!(t, "\n## Still water (`cases/hydrostatic_2d.toml`, 4 s, 20 × 20 particles)\n\nTargets: max speed after 1 s < 0.05·sqrt(gH), bottom-row time-mean within 1 % of ρgh, noise (std over time of the bottom-row mean) ≤ 2 % of ρgH, surface drift < 0.2 l0.\n\n| set | max speed after 1 s (limit) | bottom-row mean | noise | surface drift | mean n*/n⁰ − 1 (inner) |\n|---|---|---|---|---|---|");
+    for r in &rows {
+        match &r.still {
+            Ok(s) => {
+                let _ = writeln!(
+                    t,
+                    "| {} | {:.4} ({:.4}) m/s | {:+.2} % | {:.2} % | {:+.2} l0 | {:+.2} % |",
+                    r.name, s.speed, s.limit, s.error, s.noise, s.drift, s.density
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(t, "| {} | {} | | | | |", r.name, trip(e));
+            }
+        }
+    }
+    let _ = writeln!(t, "\n## Martin & Moyce (1952), n² = 2\n\nMean relative error of the front Z(T) over T ∈ [0.4, 3.0], raw and with the simulated time shifted by +0.175 (the experiment's release delay), and of the column height H(τ) over τ ∈ [0.4, 2.6]. Targets: shifted ≤ 3 % and raw ≤ 10 % at a/l0 = 40, not growing from 10 to 40; height ≤ 5 %.\n\n| set | a/l0 | front raw | front shifted | height |\n|---|---|---|---|---|");
+    for r in &rows {
+        for (ratio, m) in &r.mm {
+            match m {
+                Ok([raw, shifted, height]) => {
+                    let _ = writeln!(
+                        t,
+                        "| {} | {ratio:.0} | {raw:.2} % | {shifted:.2} % | {height:.2} % |",
+                        r.name
+                    );
+                }
+                Err(e) => {
+                    let _ = writeln!(t, "| {} | {ratio:.0} | {} | | |", r.name, trip(e));
+                }
+            }
+        }
+    }
+    let _ = writeln!(t, "\n## Thesis case (`cases/dam_break_2d.toml`, 2 s)\n\nTargets: finite, max speed ≤ 9.39 m/s, mechanical energy not rising; cost per step at most 1.5× `legacy` (runs share the machine's two cores, so the cost column is indicative; `benches/` measures it properly).\n\n| set | max speed | largest energy rise over 0.05 s | ghosts | ms per step |\n|---|---|---|---|---|");
+    for r in &rows {
+        match &r.thesis {
+            Ok([speed, rise, ghosts, ms]) => {
+                let _ = writeln!(
+                    t,
+                    "| {} | {speed:.2} m/s | {rise:+.3} % | {ghosts:.0} | {ms:.2} |",
+                    r.name
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(t, "| {} | {} | | | |", r.name, trip(e));
+            }
+        }
+    }
+    std::fs::write(&out, &t).unwrap_or_else(|e| panic!("cannot write {}: {e}", out.display()));
+    print!("{t}");
+    eprintln!("written {}", out.display());
+}
