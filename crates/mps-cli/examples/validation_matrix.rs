@@ -313,8 +313,16 @@ fn main() {
                 "| {} | {res} | {dt} | {} | {} | {} |",
                 r.name,
                 sensors(m, &|s| format!("{:.3}", s.fluctuation)),
-                sensors(m, &|s| format!("{:.3}", s.plateau)),
-                sensors(m, &|s| s.impact.map_or("–".into(), |x| format!("{x:.3}"))),
+                if m.is_ok() {
+                    sensors(m, &|s| format!("{:.3}", s.plateau))
+                } else {
+                    String::new()
+                },
+                if m.is_ok() {
+                    sensors(m, &|s| s.impact.map_or("–".into(), |x| format!("{x:.3}")))
+                } else {
+                    String::new()
+                },
             );
         }
     }

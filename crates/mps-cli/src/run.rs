@@ -3,10 +3,9 @@
 use crate::progress::Progress;
 use anyhow::Context;
 use mps_core::case::Case;
-use mps_core::io::{FrameOutput, FrameWriter};
+use mps_core::io::CaseOutput;
 use mps_core::pressure::Solver;
-use mps_core::probes::ProbeOutput;
-use mps_core::run::{Observer, RunControl, StopReason};
+use mps_core::run::{RunControl, StopReason};
 use mps_core::scheme::{Stage, StageProfile};
 use mps_core::{with_simulation, DynSimulation, ParticleKind, Simulation};
 
@@ -151,31 +150,18 @@ fn run_simulation<const D: usize>(
         .output
         .clone()
         .unwrap_or_else(|| case.output_folder.clone());
-    let writer = FrameWriter::create(&folder, &case.name, &case.output_fields)?;
-    let mut frames = FrameOutput::new(writer, case.output_interval);
+    let mut output = CaseOutput::create(case, &folder)?;
     let iterative = matches!(sim.parameters().solver, Solver::ConjugateGradient { .. });
     let mut progress = Progress::new(case.end_time, iterative, options.progress);
     let control = RunControl {
         max_steps: options.max_steps,
-        stop: None,
         keep_going: options.keep_going,
+        ..Default::default()
     };
-    let mut probes = (!case.probes.is_empty())
-        .then(|| {
-            ProbeOutput::create(
-                &folder,
-                &case.name,
-                &case.probes,
-                case.probe_interval,
-                case.spacing,
-            )
-        })
-        .transpose()?;
-    let mut observers: Vec<&mut dyn Observer<D>> = vec![&mut frames, &mut progress];
-    if let Some(p) = probes.as_mut() {
-        observers.push(p);
-    }
+    let mut observers = output.observers::<D>();
+    observers.push(&mut progress);
     let outcome = mps_core::run::run(sim, &mut observers, &control);
+    let frames = &output.frames;
     let reason = match outcome {
         Ok(reason) => reason,
         Err(error) => {

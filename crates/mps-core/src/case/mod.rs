@@ -60,6 +60,10 @@ pub struct Case {
     pub probes: Vec<crate::probes::PressureProbe>,
     /// Steps between probe rows.
     pub probe_interval: u64,
+    /// The TOML text (for [`Case::replace`]).
+    pub(crate) source: String,
+    /// The folder relative paths resolve against.
+    pub(crate) folder: PathBuf,
 }
 
 impl Case {
@@ -89,6 +93,67 @@ impl Case {
             path: PathBuf::from(name),
             message: e.to_string(),
         })?;
-        resolve::resolve(file, name, folder)
+        let mut case = resolve::resolve(file, name, folder)?;
+        case.source = text.to_owned();
+        case.folder = folder.to_owned();
+        Ok(case)
+    }
+
+    /// The TOML text the case was read from.
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// A new case: this one's TOML text with each dotted key (`"scheme.compressibility"`,
+    /// `"time.end"`) set to its value, validated as a case file is. A key that names no case-file
+    /// entry, or a value the entry does not accept, is an error naming the key.
+    pub fn replace(&self, overrides: &[(String, toml::Value)]) -> Result<Case, CaseError> {
+        let mut table: toml::Table =
+            toml::from_str(&self.source).map_err(|e| CaseError::Parse {
+                path: PathBuf::from(&self.name),
+                message: e.to_string(),
+            })?;
+        for (key, value) in overrides {
+            let mut parts: Vec<&str> = key.split('.').collect();
+            let last = parts.pop().filter(|k| !k.is_empty()).ok_or_else(|| {
+                CaseError::invalid(key.as_str(), value, "is not a dotted case-file key")
+            })?;
+            let mut at = &mut table;
+            for part in parts {
+                at = at
+                    .entry(part)
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                    .as_table_mut()
+                    .ok_or_else(|| {
+                        CaseError::invalid(key.as_str(), value, format!("`{part}` is not a table"))
+                    })?;
+            }
+            at.insert(last.to_owned(), value.clone());
+        }
+        let text = toml::to_string(&table).map_err(|e| {
+            CaseError::invalid(
+                "case",
+                &self.name,
+                format!("cannot write the case back: {e}"),
+            )
+        })?;
+        Case::from_toml(&text, &self.name, &self.folder).map_err(|e| match e {
+            // Name the key the user set when the parser's message is about it.
+            CaseError::Parse { path, message } => {
+                let named = overrides
+                    .iter()
+                    .find(|(k, _)| message.contains(k.rsplit('.').next().unwrap_or(k)))
+                    .map(|(k, v)| (k.clone(), v.to_string()));
+                match named {
+                    Some((key, value)) => CaseError::Invalid {
+                        key,
+                        value,
+                        reason: message,
+                    },
+                    None => CaseError::Parse { path, message },
+                }
+            }
+            other => other,
+        })
     }
 }

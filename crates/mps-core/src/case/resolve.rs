@@ -618,5 +618,7 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             interval => interval.unwrap_or(1),
         },
         tanks,
+        source: String::new(),
+        folder: folder.to_owned(),
     })
 }

@@ -162,3 +162,45 @@ impl<const D: usize> Observer<D> for FrameOutput {
         Ok(())
     }
 }
+
+/// The output a case asks for, as the observers of one run: its frames ([`FrameOutput`]) and, when
+/// it has probes, their CSV series ([`crate::probes::ProbeOutput`]). The command line and the
+/// Python package both write a run's files through this.
+#[derive(Debug)]
+pub struct CaseOutput {
+    /// The frames.
+    pub frames: FrameOutput,
+    /// The probe series, if the case has probes.
+    pub probes: Option<crate::probes::ProbeOutput>,
+}
+
+impl CaseOutput {
+    /// Creates the output of `case` in `folder`.
+    pub fn create(case: &crate::case::Case, folder: &Path) -> Result<Self, RunError> {
+        let writer = FrameWriter::create(folder, &case.name, &case.output_fields)?;
+        let probes = (!case.probes.is_empty())
+            .then(|| {
+                crate::probes::ProbeOutput::create(
+                    folder,
+                    &case.name,
+                    &case.probes,
+                    case.probe_interval,
+                    case.spacing,
+                )
+            })
+            .transpose()?;
+        Ok(CaseOutput {
+            frames: FrameOutput::new(writer, case.output_interval),
+            probes,
+        })
+    }
+
+    /// The observers to hand to [`crate::run::run`].
+    pub fn observers<const D: usize>(&mut self) -> Vec<&mut dyn Observer<D>> {
+        let mut observers: Vec<&mut dyn Observer<D>> = vec![&mut self.frames];
+        if let Some(p) = self.probes.as_mut() {
+            observers.push(p);
+        }
+        observers
+    }
+}

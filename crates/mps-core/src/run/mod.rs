@@ -42,18 +42,18 @@ pub trait Observer<const D: usize> {
 pub enum StopReason {
     /// The end time was reached.
     Finished,
-    /// The step limit ([`RunControl::max_steps`]) was reached.
-    StepLimit,
+    /// A limit of [`RunControl`] ([`RunControl::max_steps`], [`RunControl::until`]) was reached.
+    Limit,
     /// A stop was requested ([`RunControl::stop`]).
     Interrupted,
 }
 
 impl StopReason {
-    /// The status word of run summaries: `finished`, `step_limit`, `interrupted`.
+    /// The status word of run summaries: `finished`, `limit`, `interrupted`.
     pub fn name(self) -> &'static str {
         match self {
             StopReason::Finished => "finished",
-            StopReason::StepLimit => "step_limit",
+            StopReason::Limit => "limit",
             StopReason::Interrupted => "interrupted",
         }
     }
@@ -64,6 +64,8 @@ impl StopReason {
 pub struct RunControl<'a> {
     /// Stop once the simulation has taken this many steps in total.
     pub max_steps: Option<u64>,
+    /// Stop once the simulated time has reached this \[s\].
+    pub until: Option<f64>,
     /// Stop between two steps once this flag is set.
     pub stop: Option<&'a AtomicBool>,
     /// Run past the runaway guard (its trips are not errors).
@@ -111,8 +113,10 @@ fn drive<const D: usize>(
         if sim.finished() {
             return Ok(StopReason::Finished);
         }
-        if control.max_steps.is_some_and(|m| sim.step_count() >= m) {
-            return Ok(StopReason::StepLimit);
+        if control.max_steps.is_some_and(|m| sim.step_count() >= m)
+            || control.until.is_some_and(|t| sim.time() >= t)
+        {
+            return Ok(StopReason::Limit);
         }
         if control.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
             return Ok(StopReason::Interrupted);

@@ -1,0 +1,92 @@
+"""Type stubs of the compiled module `mps._mps` (the Rust core's adapter)."""
+
+from os import PathLike
+from typing import Any, Callable, Dict, Literal, Optional, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class MpsError(Exception):
+    """Root of the errors of the mps package."""
+
+class CaseError(MpsError):
+    """A case that cannot be read or accepted."""
+
+    key: str
+    value: str
+    reason: str
+
+class RunError(MpsError):
+    """A run that had to stop."""
+
+    step: int
+    time: float
+    reason: str
+
+class Case:
+    """A validated case."""
+
+    @staticmethod
+    def from_toml(path: Union[str, PathLike[str]]) -> Case: ...
+    @staticmethod
+    def from_toml_str(text: str, name: str = "case", folder: str = ".") -> Case: ...
+    def replace(self, overrides: Dict[str, Any]) -> Case: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def dimension(self) -> int: ...
+    @property
+    def spacing(self) -> float: ...
+    @property
+    def end_time(self) -> float: ...
+    @property
+    def output_folder(self) -> str: ...
+    @property
+    def toml(self) -> str: ...
+    @property
+    def particle_counts(self) -> Dict[str, int]: ...
+    @property
+    def parameters(self) -> Dict[str, Any]: ...
+
+class Simulation:
+    """A running simulation on its own thread pool."""
+
+    def __init__(self, case: Case, threads: Optional[int] = None) -> None: ...
+    def step(self) -> Dict[str, Any]: ...
+    def run(
+        self,
+        until: Optional[float] = None,
+        steps: Optional[int] = None,
+        every: int = 1,
+        callback: Optional[Callable[[int, float], Any]] = None,
+        output: bool = False,
+        keep_going: bool = False,
+    ) -> Literal["finished", "limit", "interrupted"]: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def step_count(self) -> int: ...
+    @property
+    def finished(self) -> bool: ...
+    @property
+    def case(self) -> Case: ...
+    @property
+    def last_step(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def statistics(self) -> Dict[str, Any]: ...
+    @property
+    def positions(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def velocities(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def pressure(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def number_density(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def kind(self) -> npt.NDArray[np.int8]: ...
+    @property
+    def surface(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def id(self) -> npt.NDArray[np.uint32]: ...

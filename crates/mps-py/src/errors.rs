@@ -1,0 +1,89 @@
+//! The exception hierarchy: `MpsError` with `CaseError` (`key`, `value`, `reason`) and `RunError`
+//! (`step`, `time`, `reason`), built from the core's errors.
+
+use mps_core::{CaseError, RunError};
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    _mps,
+    MpsError,
+    PyException,
+    "Root of the errors of the mps package."
+);
+pyo3::create_exception!(
+    _mps,
+    PyCaseError,
+    MpsError,
+    "A case that cannot be read or accepted; `key`, `value` and `reason` say which entry and why."
+);
+pyo3::create_exception!(
+    _mps,
+    PyRunError,
+    MpsError,
+    "A run that had to stop; `step`, `time` and `reason` say where and why."
+);
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("MpsError", py.get_type::<MpsError>())?;
+    m.add("CaseError", py.get_type::<PyCaseError>())?;
+    m.add("RunError", py.get_type::<PyRunError>())?;
+    Ok(())
+}
+
+/// An exception instance of `class` with the message and attributes.
+fn with_attributes<'py>(py: Python<'py>, error: PyErr, attributes: &[(&str, Py<PyAny>)]) -> PyErr {
+    let value = error.value(py);
+    for (name, v) in attributes {
+        if let Err(e) = value.setattr(*name, v) {
+            return e;
+        }
+    }
+    error
+}
+
+/// `CaseError` for a core case error.
+pub(crate) fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
+    let (key, value, reason) = match &e {
+        CaseError::Invalid { key, value, reason } => (key.clone(), value.clone(), reason.clone()),
+        CaseError::Read { path, cause } => {
+            ("path".into(), path.display().to_string(), cause.to_string())
+        }
+        CaseError::Parse { message, .. } => (String::new(), String::new(), message.clone()),
+    };
+    let error = PyCaseError::new_err(e.to_string());
+    let attributes = [
+        ("key", key.into_pyobject(py).unwrap().into_any().unbind()),
+        (
+            "value",
+            value.into_pyobject(py).unwrap().into_any().unbind(),
+        ),
+        (
+            "reason",
+            reason.into_pyobject(py).unwrap().into_any().unbind(),
+        ),
+    ];
+    with_attributes(py, error, &attributes)
+}
+
+/// `RunError` for a core run error, at `step` and `time` when the error does not say.
+pub(crate) fn run_error(py: Python<'_>, e: &RunError, step: u64, time: f64) -> PyErr {
+    let (step, time) = match e {
+        RunError::Solve { step, time, .. }
+        | RunError::NonFinite { step, time, .. }
+        | RunError::Runaway { step, time, .. }
+        | RunError::Observer { step, time, .. } => (*step, *time),
+        _ => (step, time),
+    };
+    let error = PyRunError::new_err(e.to_string());
+    let attributes = [
+        ("step", step.into_pyobject(py).unwrap().into_any().unbind()),
+        ("time", time.into_pyobject(py).unwrap().into_any().unbind()),
+        (
+            "reason",
+            e.to_string().into_pyobject(py).unwrap().into_any().unbind(),
+        ),
+    ];
+    with_attributes(py, error, &attributes)
+}

@@ -1,0 +1,18 @@
+//! `mps._mps`: the Python module of the MPS toolbox, a thin adapter over `mps-core` (no formula,
+//! default or check of its own). `python/mps/` re-exports it as `mps`.
+
+mod case;
+mod errors;
+mod simulation;
+
+use pyo3::prelude::*;
+
+/// The compiled module.
+#[pymodule]
+fn _mps(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    m.add_class::<case::PyCase>()?;
+    m.add_class::<simulation::PySimulation>()?;
+    Ok(())
+}

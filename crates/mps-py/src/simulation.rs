@@ -1,0 +1,305 @@
+//! `mps.Simulation`: a running simulation on its own thread pool, stepped by the core's run loop.
+
+use crate::case::PyCase;
+use crate::errors::run_error;
+use mps_core::case::Case;
+use mps_core::io::CaseOutput;
+use mps_core::run::{Observer, RunControl, StopReason};
+use mps_core::scheme::StepReport;
+use mps_core::{with_simulation, DynSimulation, RunError, Simulation};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+use std::time::Duration;
+
+/// A simulation of a case (`Simulation(case, threads=None)`).
+#[pyclass(name = "Simulation", module = "mps._mps", unsendable)]
+pub(crate) struct PySimulation {
+    case: Case,
+    inner: DynSimulation,
+    pool: rayon::ThreadPool,
+    last: Option<StepReport>,
+}
+
+/// Calls the Python callback every `every` steps (from the run's thread, taking the GIL); a raised
+/// exception is kept and stops the run after that step.
+struct Callback<'a> {
+    callback: Option<&'a Py<PyAny>>,
+    every: u64,
+    stop: &'a AtomicBool,
+    error: &'a Mutex<Option<PyErr>>,
+    last: Option<StepReport>,
+}
+
+impl<const D: usize> Observer<D> for Callback<'_> {
+    fn after_step(&mut self, sim: &Simulation<D>, report: &StepReport) -> Result<(), RunError> {
+        self.last = Some(*report);
+        if let Some(callback) = self.callback {
+            if sim.step_count() % self.every == 0 {
+                let result = Python::attach(|py| {
+                    callback
+                        .call1(py, (sim.step_count(), sim.time()))
+                        .map(|_| ())
+                });
+                if let Err(e) = result {
+                    *self.error.lock().expect("callback error slot") = Some(e);
+                    self.stop.store(true, Ordering::Relaxed);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn report_dict<'py>(py: Python<'py>, r: &StepReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("dt", r.dt)?;
+    d.set_item("iterations", r.solve.iterations)?;
+    d.set_item("residual", r.solve.relative_residual)?;
+    d.set_item("unknowns", r.unknowns)?;
+    d.set_item("new_ghosts", r.new_ghosts)?;
+    Ok(d)
+}
+
+impl PySimulation {
+    fn time_and_step(&self) -> (f64, u64) {
+        with_simulation!(&self.inner, s => (s.time(), s.step_count()))
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    #[new]
+    #[pyo3(signature = (case, threads = None))]
+    fn new(case: &PyCase, threads: Option<usize>) -> PyResult<Self> {
+        if threads == Some(0) {
+            return Err(PyValueError::new_err(
+                "threads must be at least 1 (None: all cores)",
+            ));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.unwrap_or(0))
+            .build()
+            .map_err(|e| PyValueError::new_err(format!("cannot start the worker threads: {e}")))?;
+        let case = case.inner.clone();
+        let inner = pool.install(|| DynSimulation::from_case(&case));
+        Ok(PySimulation {
+            case,
+            inner,
+            pool,
+            last: None,
+        })
+    }
+
+    /// Takes one step; raises `RunError` if it fails.
+    fn step<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (time, step) = self.time_and_step();
+        let (inner, pool) = (&mut self.inner, &self.pool);
+        let result = py.detach(|| pool.install(|| with_simulation!(inner, s => s.step())));
+        let report = result.map_err(|e| run_error(py, &e, step + 1, time))?;
+        self.last = Some(report);
+        report_dict(py, &report)
+    }
+
+    /// Runs to the case's end time, or to `until` [s], or for `steps` more steps, with the runaway
+    /// guard (unless `keep_going`), calling `callback(step, time)` every `every` steps and writing
+    /// the case's output files when `output` is true. Returns why it stopped: `"finished"`,
+    /// `"limit"` or `"interrupted"`. Ctrl-C stops it after the step in progress with
+    /// `KeyboardInterrupt`; an exception in the callback propagates the same way; the simulation
+    /// stays at its last completed step.
+    #[pyo3(signature = (until = None, steps = None, every = 1, callback = None, output = false, keep_going = false))]
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &mut self,
+        py: Python<'_>,
+        until: Option<f64>,
+        steps: Option<u64>,
+        every: u64,
+        callback: Option<Py<PyAny>>,
+        output: bool,
+        keep_going: bool,
+    ) -> PyResult<&'static str> {
+        if every == 0 {
+            return Err(PyValueError::new_err("every must be at least 1"));
+        }
+        let (time, step) = self.time_and_step();
+        let mut files = if output {
+            Some(
+                CaseOutput::create(&self.case, &self.case.output_folder)
+                    .map_err(|e| run_error(py, &e, step, time))?,
+            )
+        } else {
+            None
+        };
+        let stop = AtomicBool::new(false);
+        let error = Mutex::new(None);
+        let mut observer = Callback {
+            callback: callback.as_ref(),
+            every,
+            stop: &stop,
+            error: &error,
+            last: None,
+        };
+        let control = RunControl {
+            max_steps: steps.map(|n| step + n),
+            until,
+            stop: Some(&stop),
+            keep_going,
+        };
+        let (inner, pool) = (&mut self.inner, &self.pool);
+        let done = AtomicBool::new(false);
+        // The run goes on a thread of its own while this one, holding no GIL, looks for signals
+        // (Python runs its signal handlers on the main thread only).
+        let outcome: Result<StopReason, RunError> = py.detach(|| {
+            std::thread::scope(|scope| {
+                let worker = scope.spawn(|| {
+                    let outcome = pool.install(|| {
+                        with_simulation!(inner, s => {
+                            let mut observers: Vec<&mut dyn Observer<_>> = match files.as_mut() {
+                                Some(f) => f.observers(),
+                                None => Vec::new(),
+                            };
+                            observers.push(&mut observer);
+                            mps_core::run::run(s, &mut observers, &control)
+                        })
+                    });
+                    done.store(true, Ordering::Release);
+                    outcome
+                });
+                while !done.load(Ordering::Acquire) {
+                    std::thread::sleep(Duration::from_millis(20));
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        error.lock().expect("signal slot").get_or_insert(e);
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                }
+                worker.join().expect("the run thread panicked")
+            })
+        });
+        self.last = observer.last.or(self.last);
+        if let Some(e) = error.into_inner().expect("error slot") {
+            return Err(e);
+        }
+        let (time, step) = self.time_and_step();
+        outcome
+            .map(StopReason::name)
+            .map_err(|e| run_error(py, &e, step, time))
+    }
+
+    /// Simulated time [s].
+    #[getter]
+    fn time(&self) -> f64 {
+        self.time_and_step().0
+    }
+
+    /// Steps taken.
+    #[getter]
+    fn step_count(&self) -> u64 {
+        self.time_and_step().1
+    }
+
+    /// Whether the end time is reached.
+    #[getter]
+    fn finished(&self) -> bool {
+        with_simulation!(&self.inner, s => s.finished())
+    }
+
+    /// The case.
+    #[getter]
+    fn case(&self) -> PyCase {
+        PyCase {
+            inner: self.case.clone(),
+        }
+    }
+
+    /// The last step's report (`dt`, `iterations`, `residual`, `unknowns`, `new_ghosts`), or None.
+    #[getter]
+    fn last_step<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.last.as_ref().map(|r| report_dict(py, r)).transpose()
+    }
+
+    /// Totals: steps, CG iterations (total, max, mean), ghosts, and wall time per stage [s].
+    #[getter]
+    fn statistics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (statistics, profile) =
+            with_simulation!(&self.inner, s => (s.statistics(), *s.profile()));
+        let d = PyDict::new(py);
+        d.set_item("steps", statistics.steps)?;
+        d.set_item("total_iterations", statistics.total_iterations)?;
+        d.set_item("max_iterations", statistics.max_iterations)?;
+        d.set_item("mean_iterations", statistics.mean_iterations())?;
+        d.set_item("ghosts", statistics.ghosts)?;
+        let stages = PyDict::new(py);
+        for stage in mps_core::scheme::Stage::ALL {
+            stages.set_item(stage.name(), profile.seconds(stage))?;
+        }
+        d.set_item("stages", stages)?;
+        Ok(d)
+    }
+
+    /// Positions [m], float64 (N, D), a copy.
+    #[getter]
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        with_simulation!(&self.inner, s => vectors(py, &s.particles().position))
+    }
+
+    /// Velocities [m/s], float64 (N, D), a copy.
+    #[getter]
+    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        with_simulation!(&self.inner, s => vectors(py, &s.particles().velocity))
+    }
+
+    /// Pressure [Pa], float64 (N,), a copy.
+    #[getter]
+    fn pressure<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        with_simulation!(&self.inner, s => PyArray1::from_slice(py, &s.particles().pressure))
+    }
+
+    /// Number density n* of the last step, float64 (N,), a copy.
+    #[getter]
+    fn number_density<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        with_simulation!(&self.inner, s => PyArray1::from_slice(py, &s.particles().number_density))
+    }
+
+    /// Kind codes, int8 (N,): 0 fluid, 2 wall, 3 dummy, −1 ghost.
+    #[getter]
+    fn kind<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i8>> {
+        with_simulation!(&self.inner, s => {
+            let codes: Vec<i8> = s.particles().kind.iter().map(|k| k.code() as i8).collect();
+            PyArray1::from_vec(py, codes)
+        })
+    }
+
+    /// Free-surface flags of the last step, bool (N,).
+    #[getter]
+    fn surface<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        with_simulation!(&self.inner, s => PyArray1::from_slice(py, &s.particles().surface))
+    }
+
+    /// Persistent particle ids, uint32 (N,) (the index: particles are never reordered).
+    #[getter]
+    fn id<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
+        let n = with_simulation!(&self.inner, s => s.particles().len());
+        PyArray1::from_vec(py, (0..n as u32).collect())
+    }
+
+    fn __repr__(&self) -> String {
+        let (time, step) = self.time_and_step();
+        format!(
+            "Simulation(case={:?}, time={time}, step_count={step})",
+            self.case.name
+        )
+    }
+}
+
+/// `(N, D)` float64 array of vectors.
+fn vectors<'py, const D: usize>(
+    py: Python<'py>,
+    v: &[mps_core::Vector<D>],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let flat: Vec<f64> = v.iter().flat_map(|x| x.iter().copied()).collect();
+    PyArray1::from_vec(py, flat).reshape([v.len(), D])
+}

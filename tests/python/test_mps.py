@@ -1,0 +1,194 @@
+"""The Python package: bitwise agreement with the command line, thread counts, errors, signals,
+callbacks and the GIL."""
+
+import pathlib
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import mps
+from conftest import ROOT, case_path
+
+
+def read_vtu(path: pathlib.Path) -> dict:
+    """Arrays of one of the command line's VTU frames (ASCII Float64, shortest round-trip)."""
+    arrays = {}
+    for node in ET.parse(path).getroot().iter("DataArray"):
+        if node.get("type") != "Float64":
+            continue
+        values = np.array(node.text.split(), dtype=np.float64)
+        components = int(node.get("NumberOfComponents", "1"))
+        arrays[node.get("Name")] = values.reshape(-1, components) if components > 1 else values
+    return arrays
+
+
+def last_frame(folder: pathlib.Path) -> dict:
+    frames = sorted(p for p in folder.glob("*_[0-9]*.vtu"))
+    return read_vtu(frames[-1])
+
+
+def test_version_and_case_properties():
+    assert mps.__version__
+    case = mps.Case.from_toml(case_path("dam_break_2d_book.toml"))
+    assert (case.dimension, case.spacing) == (2, 0.025)
+    assert case.particle_counts == {"fluid": 200, "wall": 192, "dummy": 192, "total": 584}
+    assert case.parameters["scheme"]["preset"] == "book"
+    assert mps.Case.from_toml_str(case.toml, name="again").particle_counts == case.particle_counts
+
+
+@pytest.mark.parametrize("name, steps", [("dam_break_2d_book.toml", 20), ("dam_break_2d.toml", 60)])
+def test_python_and_cli_give_bitwise_identical_state(tmp_path, run_cli, name, steps):
+    done = run_cli(str(case_path(name)), "--max-steps", str(steps), "--threads", "1", "--output", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    frame = last_frame(tmp_path)
+    sim = mps.Simulation(mps.Case.from_toml(case_path(name)), threads=2)
+    assert sim.run(steps=steps) == "limit"
+    order = frame["id"].astype(np.int64)
+    positions = np.zeros((len(order), 3))
+    positions[:, :2] = sim.positions
+    assert np.array_equal(positions[order], frame["position"])
+    assert np.array_equal(sim.pressure[order], frame["pressure"])
+    velocities = np.zeros((len(order), 3))
+    velocities[:, :2] = sim.velocities
+    assert np.array_equal(velocities[order], frame["velocity"])
+
+
+def test_one_and_two_threads_are_bitwise_identical():
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
+    states = []
+    for threads in (1, 2):
+        sim = mps.Simulation(case, threads=threads)
+        sim.run(steps=40)
+        states.append((sim.positions, sim.velocities, sim.pressure))
+    for a, b in zip(*states):
+        assert np.array_equal(a, b)
+
+
+def test_output_writes_the_same_files_as_the_cli(tmp_path, run_cli):
+    case = mps.Case.from_toml(case_path("lobovsky_2d.toml")).replace(
+        {"output.folder": str(tmp_path / "py"), "time.end": 0.03, "output.interval": 10}
+    )
+    mps.Simulation(case, threads=1).run(output=True)
+    text = tmp_path / "lobovsky_2d.toml"
+    text.write_text(case.toml)
+    done = run_cli(str(text), "--threads", "1", "--output", str(tmp_path / "cli"))
+    assert done.returncode == 0, done.stderr
+    py = sorted(p.name for p in (tmp_path / "py").iterdir())
+    cli = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert py == cli and "lobovsky_2d_pressure.csv" in py, (py, cli)
+    for name in py:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
+
+def test_errors_are_mps_errors_with_their_details(tmp_path):
+    with pytest.raises(mps.CaseError) as missing:
+        mps.Case.from_toml(tmp_path / "nope.toml")
+    assert isinstance(missing.value, mps.MpsError)
+    case = mps.Case.from_toml(case_path("dam_break_2d_book.toml"))
+    with pytest.raises(mps.CaseError) as bad:
+        case.replace({"scheme.surface_threshold": 1.5})
+    assert (bad.value.key, bad.value.value, bad.value.reason) == ("scheme.surface_threshold", "1.5", "must be in (0, 1]")
+    with pytest.raises(mps.CaseError) as unknown:
+        case.replace({"scheme.compressiblity": 1e-7})
+    assert unknown.value.key == "scheme.compressiblity"
+    with pytest.raises(mps.CaseError):
+        mps.Case.from_toml_str("dimension = 4\n")
+    with pytest.raises(TypeError):
+        case.replace({"time.end": object()})
+    failing = case.replace({"solver.preconditioner": "jacobi", "solver.max_iterations": 1, "scheme.preset": "legacy"})
+    sim = mps.Simulation(failing, threads=1)
+    with pytest.raises(mps.RunError) as failed:
+        sim.run()
+    assert failed.value.step == 1 and "tolerance" in failed.value.reason
+    with pytest.raises(ValueError):
+        mps.Simulation(case, threads=0)
+    with pytest.raises(ValueError):
+        mps.Simulation(case).run(every=0)
+
+
+def test_a_blown_up_run_raises_run_error():
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace({"time.step.dt": 0.01})
+    with pytest.raises(mps.RunError) as blown:
+        mps.Simulation(case, threads=1).run()
+    assert "blown up" in blown.value.reason and blown.value.step > 0
+
+
+def test_callback_is_called_and_its_exception_stops_the_run():
+    case = mps.Case.from_toml(case_path("dam_break_2d_book.toml"))
+    seen = []
+    sim = mps.Simulation(case, threads=1)
+    sim.run(steps=30, every=10, callback=lambda step, t: seen.append((step, round(t, 9))))
+    assert seen == [(10, 0.01), (20, 0.02), (30, 0.03)]
+
+    def fail(step, t):
+        if step == 37:
+            raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        sim.run(callback=fail)
+    assert sim.step_count == 37
+    assert np.isfinite(sim.positions).all()
+    sim.run(steps=1)
+    assert sim.step_count == 38
+
+
+def test_the_gil_is_released_while_running():
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
+    sim = mps.Simulation(case, threads=1)
+    count = [0]
+    busy = threading.Event()
+
+    def counter():
+        busy.wait()
+        while busy.is_set():
+            count[0] += 1
+            time.sleep(0.001)
+
+    worker = threading.Thread(target=counter)
+    worker.start()
+    busy.set()
+    sim.run(steps=300)
+    busy.clear()
+    worker.join()
+    assert count[0] > 20, count[0]
+
+
+def test_sigint_stops_between_steps_with_keyboard_interrupt():
+    script = textwrap.dedent(
+        f"""
+        import sys, numpy as np, mps
+        sim = mps.Simulation(mps.Case.from_toml({str(case_path('dam_break_2d.toml'))!r}), threads=1)
+        print("ready", flush=True)
+        try:
+            sim.run()
+        except KeyboardInterrupt:
+            ok = np.isfinite(sim.positions).all() and 0 < sim.step_count < 2000
+            sim.run(steps=1)
+            print("interrupted", sim.step_count, ok, flush=True)
+            sys.exit(0)
+        print("not interrupted", flush=True)
+        sys.exit(1)
+        """
+    )
+    process = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert process.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    process.send_signal(signal.SIGINT)
+    out, _ = process.communicate(timeout=60)
+    assert process.returncode == 0, out
+    assert out.startswith("interrupted") and out.strip().endswith("True"), out
+
+
+def test_stubs_match_the_module():
+    pytest.importorskip("mypy")
+    done = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "mps._mps"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
