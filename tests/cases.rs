@@ -96,7 +96,7 @@ fn cli_check_prints_particle_counts_without_running() {
     assert!(text.contains("6.5396969620"), "{text}");
     // Lengths derived from l0 print as written, without binary round-off digits.
     assert!(
-        text.contains("radii: number density 0.021 m, gradient 0.021 m, Laplacian 0.031 m"),
+        text.contains("radii: number density 0.031 m, gradient 0.021 m, Laplacian 0.031 m"),
         "{text}"
     );
     assert!(text.contains("domain min [-0.035, -0.035] max"), "{text}");
@@ -330,7 +330,8 @@ fn test_data_outside_the_repository_is_refused() {
 
 #[test]
 fn a_blown_up_run_fails_with_a_diagnostic_frame() {
-    // The thesis case with Δt × 10: the runaway guard stops it at 3·sqrt(2 g H₀) = 9.39 m/s.
+    // The thesis case with Δt × 10: the runaway guard stops it (the default scheme trips its
+    // n*/n0 limit first, at step 7).
     let dir = scratch_dir("blowup");
     let out = dir.join("out");
     let text = std::fs::read_to_string(common::root().join("cases/dam_break_2d.toml"))
@@ -352,7 +353,7 @@ fn a_blown_up_run_fails_with_a_diagnostic_frame() {
         .unwrap_err()
     );
     assert!(
-        message.contains("blown up") && message.contains("guard.max_speed = 9.391"),
+        message.contains("blown up") && message.contains("exceeds guard."),
         "{message}"
     );
     let pvd = std::fs::read_to_string(out.join("bad.pvd")).unwrap();

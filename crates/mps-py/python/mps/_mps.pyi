@@ -1,10 +1,12 @@
 """Type stubs of the compiled module `mps._mps` (the Rust core's adapter)."""
 
 from os import PathLike
-from typing import Any, Callable, Dict, Literal, Optional, Union
+from typing import Any, Callable, Dict, Literal, Optional, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = ["Case", "CaseError", "MpsError", "RunError", "Simulation", "__version__"]
 
 __version__: str
 
@@ -25,6 +27,7 @@ class RunError(MpsError):
     time: float
     reason: str
 
+@final
 class Case:
     """A validated case."""
 
@@ -50,10 +53,11 @@ class Case:
     @property
     def parameters(self) -> Dict[str, Any]: ...
 
+@final
 class Simulation:
     """A running simulation on its own thread pool."""
 
-    def __init__(self, case: Case, threads: Optional[int] = None) -> None: ...
+    def __new__(cls, case: Case, threads: Optional[int] = None) -> Simulation: ...
     def step(self) -> Dict[str, Any]: ...
     def run(
         self,
