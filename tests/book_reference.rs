@@ -90,19 +90,8 @@ fn book_preset_reproduces_the_reference_program_after_1_and_20_steps() {
         sim.step().unwrap();
         let (dx, dp, p_max) = compare(&sim, &initial, &reference[&step]);
         eprintln!("step {step:2}: max |Δx| = {dx:.3e} m, max |Δp| = {dp:.3e} Pa (max p {p_max:.1} Pa, {:.3e} of it)", dp / p_max);
-        match step {
-            1 => {
-                assert!(dx <= 1e-9, "step 1 position error {dx:e} m");
-                assert!(dp <= 1e-6, "step 1 pressure error {dp:e} Pa");
-            }
-            20 => {
-                assert!(dx <= 1e-5, "step 20 position error {dx:e} m");
-                assert!(
-                    dp <= 0.01 * p_max,
-                    "step 20 pressure error {dp:e} Pa vs max {p_max}"
-                );
-            }
-            _ => {}
-        }
+        // Held to the agreement measured (docs/validation.md §1) with a margin, at every step.
+        assert!(dx <= 1e-12, "step {step} position error {dx:e} m");
+        assert!(dp <= 1e-5, "step {step} pressure error {dp:e} Pa");
     }
 }

@@ -451,3 +451,43 @@ fn accuracy_options_guard_and_probes_parse_and_bad_values_name_their_key() {
         assert!(message.contains(key), "{extra}: {message}");
     }
 }
+
+#[test]
+fn sizes_radii_and_thread_counts_that_cannot_run_are_refused_before_allocating() {
+    for (text, key) in [
+        (GOOD.replace("spacing = 0.025", "spacing = 1e-6"), "spacing"),
+        (
+            GOOD.replace("max = [0.5, 0.3]", "max = [0.5, 0.3]\nwall_layers = 100000"),
+            "spacing",
+        ),
+        (
+            GOOD.replace("max = [0.1, 0.2]", "max = [0.01, 0.2]"),
+            "geometry.fluid[0]",
+        ),
+        (
+            format!("{GOOD}[scheme]\nradius = {{ number_density = 1.0, gradient = 2.1, laplacian = 3.1 }}\n"),
+            "scheme.radius.number_density",
+        ),
+    ] {
+        let message = error_of(&text);
+        assert!(message.contains(key), "{key}: {message}");
+    }
+    // A radius beyond the book's 9 × 9 block runs with the right n⁰ (weight::tests pins the value).
+    let wide = Case::from_toml(
+        &format!("{GOOD}[scheme]\nradius = {{ number_density = 6.0, gradient = 6.0, laplacian = 6.0 }}\n"),
+        "wide",
+        Path::new("."),
+    )
+    .unwrap();
+    let mut sim = mps_core::Simulation::<2>::from_case(&wide);
+    sim.step().unwrap();
+    assert!(sim.parameters().reference.n0_density > 50.0);
+    // Threads: 0 is a usage error (clap), more than 4 × the cores is refused by the core.
+    let case = common::root().join("cases/dam_break_2d_book.toml");
+    let case = case.to_str().unwrap();
+    assert_eq!(cli(&[case, "--threads", "100000", "--max-steps", "1"]), 2);
+    let error = mps_core::run::thread_pool(Some(100_000))
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("threads = 100000"), "{error}");
+}

@@ -74,7 +74,10 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if usage_error || e.downcast_ref::<mps_core::CaseError>().is_some() {
+            if usage_error
+                || e.downcast_ref::<mps_core::CaseError>().is_some()
+                || e.downcast_ref::<mps_core::run::ThreadsError>().is_some()
+            {
                 2
             } else {
                 1

@@ -1,7 +1,6 @@
 //! Running and checking cases.
 
 use crate::progress::Progress;
-use anyhow::Context;
 use mps_core::case::Case;
 use mps_core::io::CaseOutput;
 use mps_core::pressure::Solver;
@@ -130,10 +129,7 @@ fn peak_memory() -> Option<u64> {
 /// `.pvd` listing them stay valid.
 pub fn run(case_path: &Path, options: &RunOptions) -> anyhow::Result<RunSummary> {
     let case = Case::from_path(case_path)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads.unwrap_or(0))
-        .build()
-        .context("cannot start the worker threads")?;
+    let pool = mps_core::run::thread_pool(options.threads)?;
     pool.install(|| {
         let mut simulation = DynSimulation::from_case(&case);
         with_simulation!(&mut simulation, sim => run_simulation(sim, &case, options))
@@ -240,6 +236,12 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         s.count(ParticleKind::Wall),
         s.count(ParticleKind::DummyWall),
         s.len()
+    );
+    let _ = writeln!(
+        t,
+        "  memory estimate of a run: {:.1} MiB ({} bytes per particle)",
+        s.len() as f64 * mps_core::case::BYTES_PER_PARTICLE[D - 2] / (1024.0 * 1024.0),
+        mps_core::case::BYTES_PER_PARTICLE[D - 2]
     );
     let _ = writeln!(
         t,

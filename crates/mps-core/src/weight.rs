@@ -127,11 +127,15 @@ impl ReferenceValues {
         re_laplacian: f64,
     ) -> Self {
         const { assert!(D == 2 || D == 3) };
-        let z_range = if D == 2 { 0..1 } else { -4..5 };
+        // The book's 9 × 9 (× 9) block, grown when a radius reaches beyond it (the sums over the
+        // book's block are unchanged: the extra points lie outside every radius then).
+        let largest = re_density.max(re_gradient).max(re_laplacian);
+        let half = ((largest / l0).ceil() as i32 + 1).max(4);
+        let z_range = if D == 2 { 0..1 } else { -half..half + 1 };
         let (mut n_density, mut n_gradient, mut n_laplacian, mut lambda) = (0.0, 0.0, 0.0, 0.0);
         let mut moment = 0.0;
-        for ix in -4i32..5 {
-            for iy in -4i32..5 {
+        for ix in -half..half + 1 {
+            for iy in -half..half + 1 {
                 for iz in z_range.clone() {
                     if ix == 0 && iy == 0 && iz == 0 {
                         continue;
@@ -160,6 +164,33 @@ impl ReferenceValues {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Brute-force `n⁰` over a block far larger than the radius.
+    fn brute_n0<const D: usize>(re: f64) -> f64 {
+        let mut n = 0.0;
+        let z = if D == 2 { 0..1 } else { -12..13 };
+        for ix in -12i32..13 {
+            for iy in -12i32..13 {
+                for iz in z.clone() {
+                    let r = f64::from(ix * ix + iy * iy + iz * iz).sqrt();
+                    if r > 0.0 {
+                        n += WeightFunction::Standard.eval(r, re);
+                    }
+                }
+            }
+        }
+        n
+    }
+
+    #[test]
+    fn reference_values_are_right_for_radii_beyond_the_books_block() {
+        for re in [4.5, 6.0] {
+            let r2 = ReferenceValues::lattice::<2>(1.0, WeightFunction::Standard, re, re, re);
+            let r3 = ReferenceValues::lattice::<3>(1.0, WeightFunction::Standard, re, re, re);
+            assert!((r2.n0_density - brute_n0::<2>(re)).abs() < 1e-9, "2D {re}");
+            assert!((r3.n0_density - brute_n0::<3>(re)).abs() < 1e-9, "3D {re}");
+        }
+    }
 
     fn assert_close(a: f64, b: f64) {
         assert!((a - b).abs() <= 1e-9, "{a} != {b}");

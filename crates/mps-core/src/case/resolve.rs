@@ -220,9 +220,21 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
         s.weight = w;
     }
     if let Some(r) = file.radius {
-        s.radius_number_density = positive("scheme.radius.number_density", r.number_density)?;
-        s.radius_gradient = positive("scheme.radius.gradient", r.gradient)?;
-        s.radius_laplacian = positive("scheme.radius.laplacian", r.laplacian)?;
+        let beyond_one_spacing = |key: &str, value: f64| {
+            let value = positive(key, value)?;
+            if value <= 1.0 {
+                return Err(CaseError::invalid(
+                    key,
+                    value,
+                    "must exceed 1 (one spacing): nearer, the lattice has no neighbour and n⁰ = 0",
+                ));
+            }
+            Ok(value)
+        };
+        s.radius_number_density =
+            beyond_one_spacing("scheme.radius.number_density", r.number_density)?;
+        s.radius_gradient = beyond_one_spacing("scheme.radius.gradient", r.gradient)?;
+        s.radius_laplacian = beyond_one_spacing("scheme.radius.laplacian", r.laplacian)?;
         if s.radius_laplacian < s.radius_number_density.max(s.radius_gradient) {
             return Err(CaseError::invalid(
                 "scheme.radius.laplacian",
@@ -490,6 +502,101 @@ fn time_step(file: TimeStepFile) -> Result<TimeStepping, CaseError> {
     })
 }
 
+/// Bytes per particle of a run, measured at 10⁵ particles and more (`docs/performance.md`), with a
+/// margin: the memory estimate of [`check_size`].
+pub const BYTES_PER_PARTICLE: [f64; 2] = [2000.0, 3500.0];
+
+/// Lattice points `k·l0` in `(min, max]` along one axis (the book's `ε = 0.01 l0` rule).
+fn lattice_count(min: f64, max: f64, spacing: f64) -> f64 {
+    let eps = 0.01 * spacing;
+    (((max + eps) / spacing).floor() - ((min + eps) / spacing).floor()).max(0.0)
+}
+
+/// Upper bound on the particle count: the lattice points of the box around every tank (with its
+/// wall and dummy layers) and fluid block.
+pub fn particle_bound(dimension: usize, spacing: f64, tanks: &[Tank], fluid: &[FluidBlock]) -> f64 {
+    let mut lo = vec![f64::INFINITY; dimension];
+    let mut hi = vec![f64::NEG_INFINITY; dimension];
+    let mut extend = |min: &[f64], max: &[f64], grow: f64| {
+        for d in 0..dimension {
+            lo[d] = lo[d].min(min[d] - grow);
+            hi[d] = hi[d].max(max[d] + grow);
+        }
+    };
+    for t in tanks {
+        extend(
+            &t.min,
+            &t.max,
+            f64::from(t.wall_layers + t.dummy_layers + 1) * spacing,
+        );
+    }
+    for b in fluid {
+        extend(&b.min, &b.max, spacing);
+    }
+    (0..dimension)
+        .map(|d| lattice_count(lo[d], hi[d], spacing) + 1.0)
+        .product()
+}
+
+/// Memory the OS reports available (`MemAvailable` of `/proc/meminfo`), where it does.
+fn memory_available() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuses, before anything is allocated, a fluid block without a lattice point and a geometry
+/// whose particle count passes the `u32` index range or whose memory estimate passes the memory
+/// available.
+fn check_size(
+    dimension: usize,
+    spacing: f64,
+    tanks: &[Tank],
+    fluid: &[FluidBlock],
+) -> Result<(), CaseError> {
+    for (k, b) in fluid.iter().enumerate() {
+        let points: f64 = (0..dimension)
+            .map(|d| lattice_count(b.min[d], b.max[d], spacing))
+            .product();
+        if points == 0.0 {
+            return Err(CaseError::Invalid {
+                key: format!("geometry.fluid[{k}]"),
+                value: box_text(&b.min, &b.max),
+                reason: format!(
+                    "holds no lattice point at spacing = {spacing} (fluid fills the points k·l0 in (min, max])"
+                ),
+            });
+        }
+    }
+    let bound = particle_bound(dimension, spacing, tanks, fluid);
+    if bound > f64::from(u32::MAX) {
+        return Err(CaseError::invalid(
+            "spacing",
+            spacing,
+            format!(
+                "the geometry would hold up to {bound:.3e} particles, beyond the {} a run can index (check spacing, geometry.tank[].wall_layers and dummy_layers)",
+                u32::MAX
+            ),
+        ));
+    }
+    let estimate = bound * BYTES_PER_PARTICLE[dimension - 2];
+    if let Some(available) = memory_available() {
+        if estimate > available {
+            return Err(CaseError::invalid(
+                "spacing",
+                spacing,
+                format!(
+                    "the geometry would hold up to {bound:.3e} particles, about {:.1} GiB, more than the {:.1} GiB available (check spacing, geometry.tank[].wall_layers and dummy_layers)",
+                    estimate / 1024f64.powi(3),
+                    available / 1024f64.powi(3)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Validates `file`; `name` is the case name, `folder` anchors relative paths.
 pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case, CaseError> {
     let dimension = file.dimension;
@@ -533,6 +640,7 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             "at least one fluid block is needed",
         ));
     }
+    check_size(dimension, spacing, &tanks, &fluid)?;
     let over_walls = if dimension == 2 {
         geometry::fluid_over_walls::<2>(spacing, &tanks, &fluid)
     } else {

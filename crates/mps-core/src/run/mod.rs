@@ -14,6 +14,49 @@ use crate::scheme::StepReport;
 use crate::simulation::Simulation;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+/// The most worker threads a run may have per available core: beyond a few per core they only
+/// slow every parallel loop down (and creating thousands takes minutes).
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// A thread count the run refuses.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ThreadsError {
+    /// Zero threads.
+    #[error("threads = 0: a run needs at least one thread")]
+    Zero,
+    /// More than [`MAX_THREADS_PER_CORE`] per core.
+    #[error("threads = {requested}: more than {MAX_THREADS_PER_CORE} × the {cores} cores available (extra threads only slow the run down)")]
+    TooMany {
+        /// The count asked for.
+        requested: usize,
+        /// Cores available.
+        cores: usize,
+    },
+    /// The OS did not start the threads.
+    #[error("cannot start the worker threads: {0}")]
+    Start(String),
+}
+
+/// The worker pool of a run: `threads` threads (`None`: one per core), refused when zero or more
+/// than [`MAX_THREADS_PER_CORE`] per core.
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ThreadsError> {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    match threads {
+        Some(0) => return Err(ThreadsError::Zero),
+        Some(n) if n > MAX_THREADS_PER_CORE * cores => {
+            return Err(ThreadsError::TooMany {
+                requested: n,
+                cores,
+            })
+        }
+        _ => {}
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(cores))
+        .build()
+        .map_err(|e| ThreadsError::Start(e.to_string()))
+}
+
 /// Something that watches a run: called with the initial state, after every step, and once at the
 /// end or on failure.
 pub trait Observer<const D: usize> {
