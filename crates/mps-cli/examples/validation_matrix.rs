@@ -239,10 +239,8 @@ struct Row {
 }
 
 fn trip(e: &str) -> String {
-    format!(
-        "guard trip: {}",
-        e.split(": the run has").next().unwrap_or(e)
-    )
+    let e = e.split(" (set `[guard]`").next().unwrap_or(e);
+    format!("stopped: {}", e.replace("the run has blown up: ", ""))
 }
 
 fn main() {

@@ -5,7 +5,8 @@ use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::Vector;
 use crate::weight::{ReferenceValues, WeightFunction};
 
-const L0: f64 = 0.1;
+/// The lattice spacing of the operator tests.
+pub(crate) const L0: f64 = 0.1;
 
 /// A (2·half+1)^D lattice of spacing L0 with its neighbour list at 3.1 l0 and the indices of the
 /// particles whose 3.1 l0 neighbourhood is complete.
@@ -34,14 +35,16 @@ pub(crate) fn lattice<const D: usize>(half: i32) -> (Vec<Vector<D>>, NeighbourLi
     (positions, list, interior)
 }
 
-fn kernel(ratio: f64) -> Kernel {
+/// The standard weight at `ratio · L0`.
+pub(crate) fn kernel(ratio: f64) -> Kernel {
     Kernel {
         radius: ratio * L0,
         weight: WeightFunction::Standard,
     }
 }
 
-fn reference<const D: usize>() -> ReferenceValues {
+/// The lattice values at the book's radii (2.1, 2.1, 3.1 L0).
+pub(crate) fn reference<const D: usize>() -> ReferenceValues {
     ReferenceValues::lattice::<D>(L0, WeightFunction::Standard, 2.1 * L0, 2.1 * L0, 3.1 * L0)
 }
 

@@ -4,23 +4,10 @@
 
 use super::*;
 use crate::neighbours::{CellGrid, NeighbourList};
-use crate::operators::tests::lattice;
+use crate::operators::tests::{kernel, lattice, reference, L0};
 use crate::operators::{number_density, number_density_rate, Kernel};
 use crate::particles::{ParticleKind, Vector};
-use crate::weight::{ReferenceValues, WeightFunction};
-
-const L0: f64 = 0.1;
-
-fn kernel(ratio: f64) -> Kernel {
-    Kernel {
-        radius: ratio * L0,
-        weight: WeightFunction::Standard,
-    }
-}
-
-fn reference<const D: usize>() -> ReferenceValues {
-    ReferenceValues::lattice::<D>(L0, WeightFunction::Standard, 2.1 * L0, 2.1 * L0, 3.1 * L0)
-}
+use crate::weight::WeightFunction;
 
 /// A lattice moved by a deterministic jitter of up to `amplitude · l0` per component.
 fn jittered<const D: usize>(
