@@ -491,3 +491,75 @@ fn sizes_radii_and_thread_counts_that_cannot_run_are_refused_before_allocating()
         .to_string();
     assert!(error.contains("threads = 100000"), "{error}");
 }
+
+/// The run summary of `folder` for case `name`.
+fn summary(folder: &Path, name: &str) -> String {
+    std::fs::read_to_string(folder.join(format!("{name}_summary.json"))).unwrap()
+}
+
+#[test]
+fn run_summary_file_says_finished_or_failed_with_the_reason() {
+    let dir = scratch_dir("record");
+    let path = write_case(&dir, GOOD);
+    let out = dir.join("out");
+    assert_eq!(
+        cli(&[path.to_str().unwrap(), "--output", out.to_str().unwrap()]),
+        0
+    );
+    let finished = summary(&out, "bad");
+    assert!(
+        finished.contains("\"status\": \"finished\"") && finished.contains("\"steps\": 10"),
+        "{finished}"
+    );
+    let failing = write_case(
+        &dir,
+        &format!("{GOOD}[solver]\npreconditioner = \"jacobi\"\nmax_iterations = 1\n"),
+    );
+    assert_eq!(
+        cli(&[failing.to_str().unwrap(), "--output", out.to_str().unwrap()]),
+        1
+    );
+    let failed = summary(&out, "bad");
+    assert!(
+        failed.contains("\"status\": \"failed\"") && failed.contains("did not reach the tolerance"),
+        "{failed}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn sigint_and_sigterm_stop_the_run_with_130_and_143_and_a_valid_series() {
+    let dir = scratch_dir("signals");
+    for (signal, code) in [("INT", 130), ("TERM", 143)] {
+        let out = dir.join(signal);
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
+            .arg(common::root().join("cases/dam_break_2d.toml"))
+            .args(["--threads", "1", "--output"])
+            .arg(&out)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // Wait for the first frame, then signal.
+        let start = std::time::Instant::now();
+        while !out.join("dam_break_2d.pvd").exists() && start.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let killed = std::process::Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(code), "SIG{signal}");
+        let record = summary(&out, "dam_break_2d");
+        assert!(record.contains("\"status\": \"interrupted\""), "{record}");
+        let pvd = std::fs::read_to_string(out.join("dam_break_2d.pvd")).unwrap();
+        let listed = pvd.matches("<DataSet").count();
+        assert!(listed >= 2, "{pvd}");
+        for k in 0..listed {
+            assert!(out.join(format!("dam_break_2d_{k:06}.vtu")).exists());
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -1,6 +1,7 @@
 """The Python package: bitwise agreement with the command line, thread counts, errors, signals,
 callbacks and the GIL."""
 
+import json
 import pathlib
 import signal
 import subprocess
@@ -84,7 +85,11 @@ def test_output_writes_the_same_files_as_the_cli(tmp_path, run_cli):
     cli = sorted(p.name for p in (tmp_path / "cli").iterdir())
     assert py == cli and "lobovsky_2d_pressure.csv" in py, (py, cli)
     for name in py:
+        if name.endswith("_summary.json"):  # wall times differ
+            continue
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    summary = json.loads((tmp_path / "py" / "lobovsky_2d_summary.json").read_text())
+    assert summary["status"] == "finished" and summary["steps"] == 30
 
 
 def test_errors_are_mps_errors_with_their_details(tmp_path):

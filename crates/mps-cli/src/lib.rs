@@ -1,5 +1,6 @@
 //! The `mps` command line: argument parsing, running a case with progress and output, and the
-//! `check` command. Exit codes: 0 success, 1 the run failed, 2 bad usage or case file.
+//! `check` command. Exit codes: 0 success, 1 the run failed, 2 bad usage or case file, 130 / 143
+//! stopped by Ctrl-C / SIGTERM (after the step in progress, with the final frame and summary).
 
 mod progress;
 mod run;
@@ -7,8 +8,11 @@ mod run;
 pub use run::{check, run, RunOptions, RunSummary};
 
 use clap::{Parser, Subcommand};
+use mps_core::run::StopReason;
 use std::ffi::OsString;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Runs MPS (Moving Particle Semi-implicit) case files.
 #[derive(Debug, Parser)]
@@ -66,12 +70,14 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
         }
     };
     let (result, usage_error) = match cli.command {
-        Some(Command::Check { case }) => (check(&case).map(|text| print!("{text}")), true),
+        Some(Command::Check { case }) => {
+            (check(&case).map(|text| print!("{text}")).map(|()| 0), true)
+        }
         Some(Command::Run(args)) => run_command(args),
         None => run_command(cli.run),
     };
     match result {
-        Ok(()) => 0,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
             if usage_error
@@ -86,7 +92,24 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
     }
 }
 
-fn run_command(args: RunArgs) -> (anyhow::Result<()>, bool) {
+/// Ctrl-C (SIGINT) and SIGTERM set `stop`: the run finishes its step, writes its final frame and
+/// summary and exits 130 / 143; a second Ctrl-C exits 130 at once. Returns the flags
+/// `(stop, terminated)`.
+fn stop_on_signals() -> std::io::Result<(Arc<AtomicBool>, Arc<AtomicBool>)> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let (stop, terminated) = (
+        Arc::new(AtomicBool::new(false)),
+        Arc::new(AtomicBool::new(false)),
+    );
+    // Registered first, so that it sees the flag as the previous signal left it.
+    signal_hook::flag::register_conditional_shutdown(SIGINT, 130, Arc::clone(&stop))?;
+    signal_hook::flag::register(SIGINT, Arc::clone(&stop))?;
+    signal_hook::flag::register(SIGTERM, Arc::clone(&stop))?;
+    signal_hook::flag::register(SIGTERM, Arc::clone(&terminated))?;
+    Ok((stop, terminated))
+}
+
+fn run_command(args: RunArgs) -> (anyhow::Result<i32>, bool) {
     let case = args.case.expect("clap requires the case");
     let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
     if let Some(warning) = args
@@ -95,14 +118,31 @@ fn run_command(args: RunArgs) -> (anyhow::Result<()>, bool) {
     {
         eprintln!("{warning}");
     }
+    let (stop, terminated) = match stop_on_signals() {
+        Ok(flags) => flags,
+        Err(e) => {
+            return (
+                Err(anyhow::anyhow!("cannot install the signal handlers: {e}")),
+                false,
+            )
+        }
+    };
     let options = RunOptions {
         threads: args.threads.map(std::num::NonZeroUsize::get),
         output: args.output,
         max_steps: args.max_steps,
         progress: true,
         keep_going: args.keep_going,
+        stop: Some(stop),
     };
-    let result = run(&case, &options).map(|summary| eprintln!("{summary}"));
+    let result = run(&case, &options).map(|summary| {
+        eprintln!("{summary}");
+        match summary.reason {
+            StopReason::Interrupted if terminated.load(Ordering::Relaxed) => 143,
+            StopReason::Interrupted => 130,
+            _ => 0,
+        }
+    });
     (result, false)
 }
 

@@ -2,7 +2,7 @@
 
 use crate::progress::Progress;
 use mps_core::case::Case;
-use mps_core::io::CaseOutput;
+use mps_core::io::{CaseOutput, RunRecord};
 use mps_core::pressure::Solver;
 use mps_core::run::{RunControl, StopReason};
 use mps_core::scheme::{Stage, StageProfile};
@@ -25,6 +25,8 @@ pub struct RunOptions {
     pub progress: bool,
     /// Run past the runaway guard.
     pub keep_going: bool,
+    /// Stop between two steps once set (the CLI's signal handlers set it).
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// What a run that ended without error reports.
@@ -152,12 +154,19 @@ fn run_simulation<const D: usize>(
     let control = RunControl {
         max_steps: options.max_steps,
         keep_going: options.keep_going,
+        stop: options.stop.as_deref(),
         ..Default::default()
     };
     let mut observers = output.observers::<D>();
     observers.push(&mut progress);
     let outcome = mps_core::run::run(sim, &mut observers, &control);
     let frames = &output.frames;
+    let wall_time = start.elapsed().as_secs_f64();
+    let record = match &outcome {
+        Ok(reason) => RunRecord::of(sim, reason.name(), reason.describe(), wall_time),
+        Err(error) => RunRecord::of(sim, "failed", &error.to_string(), wall_time),
+    };
+    record.write(&folder, &case.name)?;
     let reason = match outcome {
         Ok(reason) => reason,
         Err(error) => {

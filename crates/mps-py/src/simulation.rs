@@ -3,7 +3,7 @@
 use crate::case::PyCase;
 use crate::errors::run_error;
 use mps_core::case::Case;
-use mps_core::io::CaseOutput;
+use mps_core::io::{CaseOutput, RunRecord};
 use mps_core::run::{Observer, RunControl, StopReason};
 use mps_core::scheme::StepReport;
 use mps_core::{with_simulation, DynSimulation, RunError, Simulation};
@@ -151,6 +151,7 @@ impl PySimulation {
         };
         let (inner, pool) = (&mut self.inner, &self.pool);
         let done = AtomicBool::new(false);
+        let clock = std::time::Instant::now();
         // The run goes on a thread of its own while this one, holding no GIL, looks for signals
         // (Python runs its signal handlers on the main thread only).
         let outcome: Result<StopReason, RunError> = py.detach(|| {
@@ -180,6 +181,17 @@ impl PySimulation {
             })
         });
         self.last = observer.last.or(self.last);
+        if output {
+            let wall = clock.elapsed().as_secs_f64();
+            let record = with_simulation!(&self.inner, s => match &outcome {
+                Ok(reason) => RunRecord::of(s, reason.name(), reason.describe(), wall),
+                Err(e) => RunRecord::of(s, "failed", &e.to_string(), wall),
+            });
+            let (time, step) = self.time_and_step();
+            record
+                .write(&self.case.output_folder, &self.case.name)
+                .map_err(|e| run_error(py, &e, step, time))?;
+        }
         if let Some(e) = error.into_inner().expect("error slot") {
             return Err(e);
         }

@@ -2,9 +2,11 @@
 //! [`FrameOutput`] is the frame rule of a run.
 
 mod pvd;
+mod summary;
 mod vtu;
 
 pub use pvd::Series;
+pub use summary::RunRecord;
 pub use vtu::write_vtu;
 
 use crate::case::Field;

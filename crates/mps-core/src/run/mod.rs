@@ -100,6 +100,15 @@ impl StopReason {
             StopReason::Interrupted => "interrupted",
         }
     }
+
+    /// A sentence for summaries.
+    pub fn describe(self) -> &'static str {
+        match self {
+            StopReason::Finished => "the end time was reached",
+            StopReason::Limit => "a step or time limit of the run was reached",
+            StopReason::Interrupted => "a stop was requested (a signal or the caller)",
+        }
+    }
 }
 
 /// Limits and switches of one run.

@@ -1,0 +1,69 @@
+//! The machine-readable run summary `<name>_summary.json`, written when a run ends, however it ends.
+
+use crate::error::RunError;
+use crate::simulation::Simulation;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What a run's summary file holds.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RunRecord {
+    /// `finished`, `limit`, `interrupted` or `failed`.
+    pub status: String,
+    /// Why it ended (the error's message for a failed run).
+    pub reason: String,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time reached \[s\].
+    pub time: f64,
+    /// Mean CG iterations per step.
+    pub mean_iterations: f64,
+    /// Largest CG iteration count of a step.
+    pub max_iterations: usize,
+    /// Fluid particles that left the domain.
+    pub ghosts: usize,
+    /// Wall time of the run \[s\].
+    pub wall_time: f64,
+    /// The code version.
+    pub version: String,
+}
+
+impl RunRecord {
+    /// The record of `sim` after a run that ended with `status` for `reason`.
+    pub fn of<const D: usize>(
+        sim: &Simulation<D>,
+        status: &str,
+        reason: &str,
+        wall_time: f64,
+    ) -> Self {
+        let s = sim.statistics();
+        RunRecord {
+            status: status.to_owned(),
+            reason: reason.to_owned(),
+            steps: s.steps,
+            time: sim.time(),
+            mean_iterations: s.mean_iterations(),
+            max_iterations: s.max_iterations,
+            ghosts: s.ghosts,
+            wall_time,
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+        }
+    }
+
+    /// Writes `<folder>/<name>_summary.json` (a temporary file renamed into place).
+    pub fn write(&self, folder: &Path, name: &str) -> Result<PathBuf, RunError> {
+        let path = folder.join(format!("{name}_summary.json"));
+        let tmp = folder.join(format!("{name}_summary.json.tmp"));
+        let io = |cause| RunError::Output {
+            path: path.clone(),
+            cause,
+        };
+        let mut text = serde_json::to_string_pretty(self).map_err(|e| io(e.into()))?;
+        text.push('\n');
+        std::fs::File::create(&tmp)
+            .and_then(|mut f| f.write_all(text.as_bytes()))
+            .and_then(|_| std::fs::rename(&tmp, &path))
+            .map_err(io)?;
+        Ok(path)
+    }
+}
