@@ -250,3 +250,49 @@ fn corrected_gradient_is_exact_and_cmps_conserves_momentum_2d() {
 fn corrected_gradient_is_exact_and_cmps_conserves_momentum_3d() {
     gradients::<3>();
 }
+
+fn mixed_source_is_divergence_plus_density_part<const D: usize>() {
+    // On the lattice with u = c x (divergence c·d) and n* = 1.01 n⁰:
+    // b = −c d/Δt + γ·0.01/Δt².
+    let (pos, list, interior) = lattice::<D>(5);
+    let c = 0.7;
+    let u: Vec<Vector<D>> = pos.iter().map(|p| p * c).collect();
+    let r = reference::<D>();
+    let n = vec![1.01 * r.n0_density; pos.len()];
+    let kind = vec![ParticleKind::Fluid; pos.len()];
+    let (dt, gamma) = (2e-3, 0.05);
+    let inputs = SourceInputs {
+        dt,
+        n0: r.n0_density,
+        number_density: &n,
+        position: &pos,
+        velocity: &u,
+        neighbours: &list,
+        density_kernel: kernel(2.1),
+        gradient_kernel: kernel(2.1),
+        n0_gradient: r.n0_gradient,
+        kind: &kind,
+        start_density: &[],
+        start_rate: &[],
+    };
+    let (mut scratch, mut b) = (Vec::new(), vec![0.0; pos.len()]);
+    SourceTerm::Mixed { relaxation: gamma }.evaluate(&inputs, |i| i % 2 == 0, &mut scratch, &mut b);
+    let want = -c * D as f64 / dt + gamma * 0.01 / (dt * dt);
+    for &i in &interior {
+        let expected = if i % 2 == 0 { want } else { 0.0 };
+        assert!(
+            (b[i] - expected).abs() < 1e-9 * want.abs(),
+            "b = {} against {expected}",
+            b[i]
+        );
+    }
+}
+
+#[test]
+fn mixed_source_is_divergence_plus_density_part_2d() {
+    mixed_source_is_divergence_plus_density_part::<2>();
+}
+#[test]
+fn mixed_source_is_divergence_plus_density_part_3d() {
+    mixed_source_is_divergence_plus_density_part::<3>();
+}
