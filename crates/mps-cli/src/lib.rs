@@ -146,9 +146,8 @@ fn run_command(args: RunArgs) -> (anyhow::Result<i32>, bool) {
     (result, false)
 }
 
-/// The warning for `--threads` above the cores available: threads that share a core slow every
-/// parallel loop down (measured on 2 cores, the book case `cases/dam_break_2d_book.toml`: 2.1–2.2 s
-/// on 2 threads, 2.7–3.2 s on 16, 7.2–7.6 s on 64, over two minutes on 1024).
+/// The warning for `--threads` above the cores available (up to the core's limit of 4 per core):
+/// threads that share a core slow every parallel loop down.
 fn oversubscription_warning(threads: usize, cores: usize) -> Option<String> {
     (threads > cores).then(|| {
         format!(

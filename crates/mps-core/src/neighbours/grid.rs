@@ -10,9 +10,8 @@
 //! Cells of a third of the radius make the scanned box (7/3)^D r^D instead of 3^D r^D with cells of
 //! the radius: 40 % fewer candidates in 2D, 53 % in 3D, for 3^D times as many cells (one `u32`
 //! per cell, its start; about one cell per particle where the fluid is, and the empty part of the
-//! bounding box as well). Measured on the benches' dam break 5 steps after rest (`neighbours`,
-//! 1 thread): 2D 1.2·10⁵ 35.5 → 24.4–25.4 ms, 3D 1.3·10⁵ 214–261 → 166–167 ms (cells of r/2: 29–42
-//! and 175–200 ms).
+//! bounding box as well). Faster on the benches' dam break than cells of the radius or of half of
+//! it (`docs/performance-history.md`).
 
 use super::{Cutoff, NeighbourList};
 use crate::particles::Vector;

@@ -16,10 +16,9 @@ const SKIN_MARGIN: f64 = 0.3;
 /// The skin of each particle in the neighbour list ([`super::VerletList`]): for fluid,
 /// `2 · SKIN_STEPS · (|u_i| + |g| Δt) Δt + SKIN_MARGIN · l0`, the list being rebuilt once a particle
 /// has moved more than half its own skin; 0 for walls and dummies, which never move. Each particle's
-/// own speed, not the fastest one's, keeps the list short where the flow is slow: on the thesis case
-/// it holds 69 000 pairs on average and is rebuilt 538 times in 2000 steps, against 77 500 pairs and
-/// 1005 searches with one skin of `2 v_max Δt + 0.1 l0` for all (the neighbour, explicit and
-/// collision stages 1.65–1.87 s against 2.06–2.12 s; `docs/performance-history.md`).
+/// own speed, not the fastest one's, keeps the list short where the flow is slow: fewer pairs and
+/// about half the searches of one skin of `2 v_max Δt + 0.1 l0` for all on the thesis case
+/// (`docs/performance-history.md`).
 pub(super) fn skin<'a, const D: usize>(
     p: &'a SchemeParameters<D>,
     s: &'a Particles<D>,

@@ -45,10 +45,8 @@ use std::sync::Mutex;
 /// norm (which the cycle's definiteness needs); ω = 1 fails on a five-point Poisson matrix.
 const OMEGA: f64 = 0.9;
 // One Jacobi sweep before and one after each coarse correction (the one before, from x = 0, needs
-// no product), so the fine level costs two matrix products per cycle. Measured on the dam-break
-// benches (relative tolerance 1e-8, from zero) against two sweeps each side at ω = 2/3 and
-// correction 1.5: 2D 1.1·10⁵ unknowns 22 → 22 iterations and 0.62 → 0.32 s, 2D 1.1·10⁶ 28 → 28 and
-// 10.3 → 7.5 s, 3D 6.7·10⁴ 14 → 17 and 0.84 → 0.53 s.
+// no product), so the fine level costs two matrix products per cycle: faster on the dam-break
+// benches than two sweeps each side at ω = 2/3 (`docs/performance.md`).
 /// Scale of the coarse-grid correction. Piecewise-constant aggregation under-estimates smooth
 /// errors; over-correcting by a fixed factor in (1, 2) keeps the cycle symmetric and contractive
 /// (Notay 2010); with one sweep 1.7 needed fewer iterations than 1.5 (1.1·10⁶ unknowns: 27 against
