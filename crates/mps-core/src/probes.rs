@@ -4,8 +4,8 @@
 //! which carry no pressure) within `r_e = 2.1 l0` of `x`, with the bounded weight `w = r_e/r − 1`
 //! for `r ≥ 0.5 l0` and `r_e/(0.5 l0) − 1` below (the book's weight without its singularity); NaN
 //! when no such particle is within `r_e`. A wall sensor sits on the wall face, half a spacing in
-//! front of the centres of the inner wall row, at its height above the floor face
-//! ([`crate::case::ProbePoint::Wall`]).
+//! front of the centres of the inner wall row, at its height above the floor face (`wall =` in a
+//! case file's `[[probes.pressure]]`, `docs/case-file.md`).
 
 use crate::error::RunError;
 use crate::particles::{Particles, Vector};

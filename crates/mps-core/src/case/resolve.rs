@@ -503,7 +503,7 @@ fn time_step(file: TimeStepFile) -> Result<TimeStepping, CaseError> {
 }
 
 /// Bytes per particle of a run, measured at 10⁵ particles and more (`docs/performance.md`), with a
-/// margin: the memory estimate of [`check_size`].
+/// margin: the memory estimate that refuses a case too large for the memory available.
 pub const BYTES_PER_PARTICLE: [f64; 2] = [2000.0, 3500.0];
 
 /// Lattice points `k·l0` in `(min, max]` along one axis (the book's `ε = 0.01 l0` rule).
