@@ -11,7 +11,7 @@
 //! the radius: 40 % fewer candidates in 2D, 53 % in 3D, for 3^D times as many cells (one `u32`
 //! per cell, its start; about one cell per particle where the fluid is, and the empty part of the
 //! bounding box as well). Faster on the benches' dam break than cells of the radius or of half of
-//! it (`docs/performance-history.md`).
+//! it.
 
 use super::{Cutoff, NeighbourList};
 use crate::particles::Vector;

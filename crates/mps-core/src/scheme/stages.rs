@@ -18,7 +18,7 @@ const SKIN_MARGIN: f64 = 0.3;
 /// has moved more than half its own skin; 0 for walls and dummies, which never move. Each particle's
 /// own speed, not the fastest one's, keeps the list short where the flow is slow: fewer pairs and
 /// about half the searches of one skin of `2 v_max Δt + 0.1 l0` for all on the thesis case
-/// (`docs/performance-history.md`).
+/// (measured when it was adopted; git log).
 pub(super) fn skin<'a, const D: usize>(
     p: &'a SchemeParameters<D>,
     s: &'a Particles<D>,
