@@ -138,6 +138,7 @@ fn run_summary_names_the_solver_and_times_the_output() {
             threads: Some(1),
             output: Some(out.join("frames")),
             max_steps: Some(3),
+            overwrite: true,
             ..Default::default()
         };
         mps_cli::run(&path, &options).unwrap()
@@ -311,7 +312,12 @@ fn failing_run_exits_with_1_and_keeps_the_frames_it_wrote() {
         "{message}"
     );
     assert_eq!(
-        cli(&[path.to_str().unwrap(), "--output", out.to_str().unwrap()]),
+        cli(&[
+            path.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+            "--overwrite"
+        ]),
         1
     );
     let pvd = std::fs::read_to_string(out.join("bad.pvd")).unwrap();
@@ -347,6 +353,7 @@ fn a_blown_up_run_fails_with_a_diagnostic_frame() {
             &path,
             &mps_cli::RunOptions {
                 output: Some(out.clone()),
+                overwrite: true,
                 ..Default::default()
             }
         )
@@ -370,7 +377,7 @@ fn a_blown_up_run_fails_with_a_diagnostic_frame() {
     assert!(!pvd.contains("failed"));
     // --keep-going runs past the guard (here for a few steps beyond the trip).
     let mut keep = args.to_vec();
-    keep.extend(["--keep-going", "--max-steps", "12"]);
+    keep.extend(["--keep-going", "--max-steps", "12", "--overwrite"]);
     assert_eq!(cli(&keep), 0);
     std::fs::remove_dir_all(dir).unwrap();
 }
@@ -516,7 +523,12 @@ fn run_summary_file_says_finished_or_failed_with_the_reason() {
         &format!("{GOOD}[solver]\npreconditioner = \"jacobi\"\nmax_iterations = 1\n"),
     );
     assert_eq!(
-        cli(&[failing.to_str().unwrap(), "--output", out.to_str().unwrap()]),
+        cli(&[
+            failing.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+            "--overwrite"
+        ]),
         1
     );
     let failed = summary(&out, "bad");
@@ -561,5 +573,89 @@ fn sigint_and_sigterm_stop_the_run_with_130_and_143_and_a_valid_series() {
             assert!(out.join(format!("dam_break_2d_{k:06}.vtu")).exists());
         }
     }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_used_output_folder_is_refused_unless_overwritten_and_never_shared_by_two_runs() {
+    let dir = scratch_dir("folder");
+    let out = dir.join("out");
+    let long = write_case(&dir, &GOOD.replace("end = 0.01", "end = 0.04"));
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            long.to_str().unwrap().to_owned(),
+            "--output".into(),
+            out.to_str().unwrap().to_owned(),
+        ];
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let run = |a: Vec<String>| cli(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(run(args(&[])), 0);
+    assert!(out.join("bad_000002.vtu").exists() && out.join("mps_run.json").exists());
+    // A second run into the same folder is refused, naming the folder and the remedy.
+    let refused = mps_cli::run(
+        &long,
+        &mps_cli::RunOptions {
+            output: Some(out.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        refused.contains("--overwrite") && refused.contains("bad"),
+        "{refused}"
+    );
+    assert_eq!(run(args(&[])), 2);
+    // --overwrite removes the previous run's files first: a shorter run leaves none of its frames.
+    let short = write_case(&dir, GOOD);
+    let short_args = [
+        short.to_str().unwrap(),
+        "--output",
+        out.to_str().unwrap(),
+        "--overwrite",
+        "--max-steps",
+        "3",
+    ];
+    assert_eq!(cli(&short_args), 0);
+    assert!(
+        !out.join("bad_000002.vtu").exists(),
+        "the longer run's frames are gone"
+    );
+    let pvd = std::fs::read_to_string(out.join("bad.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 2);
+    assert!(!std::fs::read_dir(&out).unwrap().any(|e| e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .ends_with(".tmp")));
+    // Of two concurrent runs into one folder the second is refused, even with --overwrite.
+    let busy = dir.join("busy");
+    let mut first = std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
+        .arg(common::root().join("cases/dam_break_2d.toml"))
+        .args(["--threads", "1", "--output"])
+        .arg(&busy)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !busy.join("dam_break_2d.pvd").exists() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
+        .arg(common::root().join("cases/dam_break_2d.toml"))
+        .args(["--threads", "1", "--overwrite", "--output"])
+        .arg(&busy)
+        .output()
+        .unwrap();
+    let _ = first.kill();
+    let _ = first.wait();
+    assert_eq!(second.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&second.stderr);
+    assert!(
+        message.contains("another run is writing into it"),
+        "{message}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }

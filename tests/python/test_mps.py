@@ -85,7 +85,7 @@ def test_output_writes_the_same_files_as_the_cli(tmp_path, run_cli):
     cli = sorted(p.name for p in (tmp_path / "cli").iterdir())
     assert py == cli and "lobovsky_2d_pressure.csv" in py, (py, cli)
     for name in py:
-        if name.endswith("_summary.json"):  # wall times differ
+        if name.endswith("_summary.json") or name == "mps_run.json":  # wall times, pids differ
             continue
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     summary = json.loads((tmp_path / "py" / "lobovsky_2d_summary.json").read_text())

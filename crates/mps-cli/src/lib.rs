@@ -58,6 +58,9 @@ struct RunArgs {
     /// Run past the runaway guard (a blown-up run then ends normally; see `[guard]`).
     #[arg(long)]
     keep_going: bool,
+    /// Remove a previous run's files from the output folder first (it is refused otherwise).
+    #[arg(long)]
+    overwrite: bool,
 }
 
 /// Parses `args` and runs; returns the process exit code.
@@ -83,6 +86,10 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
             if usage_error
                 || e.downcast_ref::<mps_core::CaseError>().is_some()
                 || e.downcast_ref::<mps_core::run::ThreadsError>().is_some()
+                || matches!(
+                    e.downcast_ref::<mps_core::RunError>(),
+                    Some(mps_core::RunError::Folder { .. })
+                )
             {
                 2
             } else {
@@ -133,6 +140,7 @@ fn run_command(args: RunArgs) -> (anyhow::Result<i32>, bool) {
         max_steps: args.max_steps,
         progress: true,
         keep_going: args.keep_going,
+        overwrite: args.overwrite,
         stop: Some(stop),
     };
     let result = run(&case, &options).map(|summary| {

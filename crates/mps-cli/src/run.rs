@@ -25,6 +25,8 @@ pub struct RunOptions {
     pub progress: bool,
     /// Run past the runaway guard.
     pub keep_going: bool,
+    /// Remove a previous run's files from the output folder instead of refusing it.
+    pub overwrite: bool,
     /// Stop between two steps once set (the CLI's signal handlers set it).
     pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
@@ -148,7 +150,7 @@ fn run_simulation<const D: usize>(
         .output
         .clone()
         .unwrap_or_else(|| case.output_folder.clone());
-    let mut output = CaseOutput::create(case, &folder)?;
+    let mut output = CaseOutput::create(case, &folder, options.overwrite)?;
     let iterative = matches!(sim.parameters().solver, Solver::ConjugateGradient { .. });
     let mut progress = Progress::new(case.end_time, iterative, options.progress);
     let control = RunControl {

@@ -107,6 +107,14 @@ pub enum RunError {
         /// The error of its handling.
         then: Box<RunError>,
     },
+    /// The output folder cannot be used.
+    #[error("output folder {folder}: {reason}")]
+    Folder {
+        /// The folder.
+        folder: PathBuf,
+        /// Why.
+        reason: String,
+    },
     /// Writing output failed.
     #[error("cannot write {path}: {cause}")]
     Output {

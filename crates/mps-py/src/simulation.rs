@@ -106,11 +106,12 @@ impl PySimulation {
 
     /// Runs to the case's end time, or to `until` [s], or for `steps` more steps, with the runaway
     /// guard (unless `keep_going`), calling `callback(step, time)` every `every` steps and writing
-    /// the case's output files when `output` is true. Returns why it stopped: `"finished"`,
+    /// the case's output files when `output` is true (into a folder holding no other run's files,
+    /// unless `overwrite`: then those are removed first). Returns why it stopped: `"finished"`,
     /// `"limit"` or `"interrupted"`. Ctrl-C stops it after the step in progress with
     /// `KeyboardInterrupt`; an exception in the callback propagates the same way; the simulation
     /// stays at its last completed step.
-    #[pyo3(signature = (until = None, steps = None, every = 1, callback = None, output = false, keep_going = false))]
+    #[pyo3(signature = (until = None, steps = None, every = 1, callback = None, output = false, keep_going = false, overwrite = false))]
     #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
@@ -121,6 +122,7 @@ impl PySimulation {
         callback: Option<Py<PyAny>>,
         output: bool,
         keep_going: bool,
+        overwrite: bool,
     ) -> PyResult<&'static str> {
         if every == 0 {
             return Err(PyValueError::new_err("every must be at least 1"));
@@ -128,7 +130,7 @@ impl PySimulation {
         let (time, step) = self.time_and_step();
         let mut files = if output {
             Some(
-                CaseOutput::create(&self.case, &self.case.output_folder)
+                CaseOutput::create(&self.case, &self.case.output_folder, overwrite)
                     .map_err(|e| run_error(py, &e, step, time))?,
             )
         } else {

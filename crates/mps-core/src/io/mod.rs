@@ -1,10 +1,12 @@
 //! ParaView output: one VTU file per frame and a `.pvd` series rewritten after every frame;
 //! [`FrameOutput`] is the frame rule of a run.
 
+mod folder;
 mod pvd;
 mod summary;
 mod vtu;
 
+pub use folder::{OutputFolder, MANIFEST};
 pub use pvd::Series;
 pub use summary::RunRecord;
 pub use vtu::write_vtu;
@@ -174,11 +176,19 @@ pub struct CaseOutput {
     pub frames: FrameOutput,
     /// The probe series, if the case has probes.
     pub probes: Option<crate::probes::ProbeOutput>,
+    /// The claimed folder (its lock lasts as long as the output).
+    pub folder: OutputFolder,
 }
 
 impl CaseOutput {
-    /// Creates the output of `case` in `folder`.
-    pub fn create(case: &crate::case::Case, folder: &Path) -> Result<Self, RunError> {
+    /// Claims `folder` ([`OutputFolder::claim`], `overwrite` as there) and creates the output of
+    /// `case` in it.
+    pub fn create(
+        case: &crate::case::Case,
+        folder: &Path,
+        overwrite: bool,
+    ) -> Result<Self, RunError> {
+        let claimed = OutputFolder::claim(folder, &case.name, overwrite)?;
         let writer = FrameWriter::create(folder, &case.name, &case.output_fields)?;
         let probes = (!case.probes.is_empty())
             .then(|| {
@@ -194,6 +204,7 @@ impl CaseOutput {
         Ok(CaseOutput {
             frames: FrameOutput::new(writer, case.output_interval),
             probes,
+            folder: claimed,
         })
     }
 

@@ -67,6 +67,7 @@ class Simulation:
         callback: Optional[Callable[[int, float], Any]] = None,
         output: bool = False,
         keep_going: bool = False,
+        overwrite: bool = False,
     ) -> Literal["finished", "limit", "interrupted"]: ...
     @property
     def time(self) -> float: ...
