@@ -659,3 +659,26 @@ fn a_used_output_folder_is_refused_unless_overwritten_and_never_shared_by_two_ru
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn cli_threads_option_gives_bitwise_identical_frames() {
+    let dir = scratch_dir("threads_bitwise");
+    let case = common::root().join("cases/dam_break_2d.toml");
+    for threads in ["1", "2", "3"] {
+        let out = dir.join(threads);
+        let args = [
+            case.to_str().unwrap(),
+            "--threads",
+            threads,
+            "--max-steps",
+            "40",
+            "--output",
+            out.to_str().unwrap(),
+        ];
+        assert_eq!(cli(&args), 0);
+    }
+    let frame = |t: &str| std::fs::read(dir.join(t).join("dam_break_2d_000002.vtu")).unwrap();
+    assert_eq!(frame("1"), frame("2"));
+    assert_eq!(frame("1"), frame("3"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
