@@ -539,23 +539,28 @@ fn run_summary_file_says_finished_or_failed_with_the_reason() {
     std::fs::remove_dir_all(dir).unwrap();
 }
 
+/// The `mps` binary running the thesis case into `out` (1 thread), once its first frame is written.
+fn thesis_run_in(out: &Path) -> std::process::Child {
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
+        .arg(common::root().join("cases/dam_break_2d.toml"))
+        .args(["--threads", "1", "--output"])
+        .arg(out)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !out.join("dam_break_2d.pvd").exists() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child
+}
+
 #[test]
 fn sigint_and_sigterm_stop_the_run_with_130_and_143_and_a_valid_series() {
     let dir = scratch_dir("signals");
     for (signal, code) in [("INT", 130), ("TERM", 143)] {
         let out = dir.join(signal);
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
-            .arg(common::root().join("cases/dam_break_2d.toml"))
-            .args(["--threads", "1", "--output"])
-            .arg(&out)
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
-        // Wait for the first frame, then signal.
-        let start = std::time::Instant::now();
-        while !out.join("dam_break_2d.pvd").exists() && start.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
+        let mut child = thesis_run_in(&out);
         std::thread::sleep(std::time::Duration::from_millis(300));
         let killed = std::process::Command::new("kill")
             .args([format!("-{signal}"), child.id().to_string()])
@@ -632,17 +637,7 @@ fn a_used_output_folder_is_refused_unless_overwritten_and_never_shared_by_two_ru
         .ends_with(".tmp")));
     // Of two concurrent runs into one folder the second is refused, even with --overwrite.
     let busy = dir.join("busy");
-    let mut first = std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
-        .arg(common::root().join("cases/dam_break_2d.toml"))
-        .args(["--threads", "1", "--output"])
-        .arg(&busy)
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let start = std::time::Instant::now();
-    while !busy.join("dam_break_2d.pvd").exists() && start.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    let mut first = thesis_run_in(&busy);
     let second = std::process::Command::new(env!("CARGO_BIN_EXE_mps"))
         .arg(common::root().join("cases/dam_break_2d.toml"))
         .args(["--threads", "1", "--overwrite", "--output"])

@@ -88,16 +88,6 @@ pub enum RunError {
         /// What exceeded which limit.
         trip: GuardTrip,
     },
-    /// A run observer stopped the run (for example a Python callback that raised).
-    #[error("step {step} (t = {time:.6} s): {message}")]
-    Observer {
-        /// Steps completed.
-        step: u64,
-        /// Simulated time \[s\].
-        time: f64,
-        /// What the observer reported.
-        message: String,
-    },
     /// A run failed, and then handling that failure failed too (for example writing the
     /// diagnostic frame).
     #[error("{first}; then: {then}")]

@@ -72,8 +72,7 @@ pub(crate) fn run_error(py: Python<'_>, e: &RunError, step: u64, time: f64) -> P
     let (step, time) = match e {
         RunError::Solve { step, time, .. }
         | RunError::NonFinite { step, time, .. }
-        | RunError::Runaway { step, time, .. }
-        | RunError::Observer { step, time, .. } => (*step, *time),
+        | RunError::Runaway { step, time, .. } => (*step, *time),
         _ => (step, time),
     };
     let error = PyRunError::new_err(e.to_string());

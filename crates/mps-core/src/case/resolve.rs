@@ -514,7 +514,7 @@ fn lattice_count(min: f64, max: f64, spacing: f64) -> f64 {
 
 /// Upper bound on the particle count: the lattice points of the box around every tank (with its
 /// wall and dummy layers) and fluid block.
-pub fn particle_bound(dimension: usize, spacing: f64, tanks: &[Tank], fluid: &[FluidBlock]) -> f64 {
+fn particle_bound(dimension: usize, spacing: f64, tanks: &[Tank], fluid: &[FluidBlock]) -> f64 {
     let mut lo = vec![f64::INFINITY; dimension];
     let mut hi = vec![f64::NEG_INFINITY; dimension];
     let mut extend = |min: &[f64], max: &[f64], grow: f64| {
