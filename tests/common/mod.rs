@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use mps_core::case::Case;
-use mps_core::pressure::{Preconditioner, Solver};
+use mps_core::pressure::Solver;
 use std::path::PathBuf;
 
 /// The repository root.
@@ -53,20 +53,7 @@ pub fn with_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T 
         .install(f)
 }
 
-/// Every solver option: CG with each preconditioner (tolerance 1e-8, warm start) and the direct
-/// solver.
-pub fn every_solver() -> [Solver; 5] {
-    let cg = |preconditioner| Solver::ConjugateGradient {
-        preconditioner,
-        tolerance: 1e-8,
-        max_iterations: 10_000,
-        warm_start: true,
-    };
-    [
-        cg(Preconditioner::None),
-        cg(Preconditioner::Jacobi),
-        cg(Preconditioner::IncompleteCholesky),
-        cg(Preconditioner::Multigrid),
-        Solver::Direct,
-    ]
+/// Every solver option ([`Solver::variants`]).
+pub fn every_solver() -> Vec<Solver> {
+    Solver::variants().into_iter().map(|(_, s)| s).collect()
 }

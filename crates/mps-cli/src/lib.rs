@@ -1,6 +1,7 @@
 //! The `mps` command line: argument parsing, running a case with progress and output, and the
-//! `check` command. Exit codes: 0 success, 1 the run failed, 2 bad usage or case file, 130 / 143
-//! stopped by Ctrl-C / SIGTERM (after the step in progress, with the final frame and summary).
+//! `check` command. Exit codes: 0 success, 1 the run failed, 2 bad usage, case file, output
+//! folder or restart, 130 / 143 stopped by Ctrl-C / SIGTERM (after the step in progress, with
+//! the final frame, a checkpoint and the summary).
 
 mod progress;
 mod run;
@@ -59,8 +60,12 @@ struct RunArgs {
     #[arg(long)]
     keep_going: bool,
     /// Remove a previous run's files from the output folder first (it is refused otherwise).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "restart")]
     overwrite: bool,
+    /// Continue the run in the output folder from its newest checkpoint (only `time.end` may
+    /// differ from the checkpointed case); output written after that checkpoint is dropped.
+    #[arg(long)]
+    restart: bool,
 }
 
 /// Parses `args` and runs; returns the process exit code.
@@ -88,7 +93,11 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
                 || e.downcast_ref::<mps_core::run::ThreadsError>().is_some()
                 || matches!(
                     e.downcast_ref::<mps_core::RunError>(),
-                    Some(mps_core::RunError::Folder { .. })
+                    Some(
+                        mps_core::RunError::Folder { .. }
+                            | mps_core::RunError::Checkpoint { .. }
+                            | mps_core::RunError::Incompatible(_)
+                    )
                 )
             {
                 2
@@ -99,8 +108,8 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
     }
 }
 
-/// Ctrl-C (SIGINT) and SIGTERM set `stop`: the run finishes its step, writes its final frame and
-/// summary and exits 130 / 143; a second Ctrl-C exits 130 at once. Returns the flags
+/// Ctrl-C (SIGINT) and SIGTERM set `stop`: the run finishes its step, writes its final frame, a
+/// checkpoint and the summary and exits 130 / 143; a second Ctrl-C exits 130 at once. Returns the flags
 /// `(stop, terminated)`.
 fn stop_on_signals() -> std::io::Result<(Arc<AtomicBool>, Arc<AtomicBool>)> {
     use signal_hook::consts::{SIGINT, SIGTERM};
@@ -141,6 +150,7 @@ fn run_command(args: RunArgs) -> (anyhow::Result<i32>, bool) {
         progress: true,
         keep_going: args.keep_going,
         overwrite: args.overwrite,
+        restart: args.restart,
         stop: Some(stop),
     };
     let result = run(&case, &options).map(|summary| {

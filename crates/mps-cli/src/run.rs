@@ -27,6 +27,8 @@ pub struct RunOptions {
     pub keep_going: bool,
     /// Remove a previous run's files from the output folder instead of refusing it.
     pub overwrite: bool,
+    /// Continue the run in the output folder from its newest checkpoint.
+    pub restart: bool,
     /// Stop between two steps once set (the CLI's signal handlers set it).
     pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
@@ -128,29 +130,38 @@ fn peak_memory() -> Option<u64> {
 }
 
 /// Runs `case_path` to its end time (or `max_steps`) with the core's run loop, writing frames every
-/// `output.interval` steps plus the initial and final states. A failing step or a tripped runaway
-/// guard stops the run with an error naming the diagnostic frame; frames already written and the
-/// `.pvd` listing them stay valid.
+/// `output.interval` steps plus the initial and final states, and checkpoints; with
+/// `options.restart` it continues the run in the output folder from its newest checkpoint. A
+/// failing step or a tripped runaway guard stops the run with an error naming the diagnostic
+/// frame; frames already written and the `.pvd` listing them stay valid.
 pub fn run(case_path: &Path, options: &RunOptions) -> anyhow::Result<RunSummary> {
+    let start = Instant::now();
     let case = Case::from_path(case_path)?;
     let pool = mps_core::run::thread_pool(options.threads)?;
+    let folder = options
+        .output
+        .clone()
+        .unwrap_or_else(|| case.output_folder.clone());
     pool.install(|| {
-        let mut simulation = DynSimulation::from_case(&case);
-        with_simulation!(&mut simulation, sim => run_simulation(sim, &case, options))
+        let (mut simulation, mut output) = if options.restart {
+            let (output, checkpoint) = CaseOutput::resume(&case, &folder)?;
+            (DynSimulation::resume(&case, &checkpoint)?, output)
+        } else {
+            let output = CaseOutput::create(&case, &folder, options.overwrite)?;
+            (DynSimulation::from_case(&case), output)
+        };
+        with_simulation!(&mut simulation, sim => run_simulation(sim, &case, &folder, &mut output, options, start))
     })
 }
 
 fn run_simulation<const D: usize>(
     sim: &mut Simulation<D>,
     case: &Case,
+    folder: &Path,
+    output: &mut CaseOutput,
     options: &RunOptions,
+    start: Instant,
 ) -> anyhow::Result<RunSummary> {
-    let start = Instant::now();
-    let folder = options
-        .output
-        .clone()
-        .unwrap_or_else(|| case.output_folder.clone());
-    let mut output = CaseOutput::create(case, &folder, options.overwrite)?;
     let iterative = matches!(sim.parameters().solver, Solver::ConjugateGradient { .. });
     let mut progress = Progress::new(case.end_time, iterative, options.progress);
     let control = RunControl {
@@ -168,7 +179,7 @@ fn run_simulation<const D: usize>(
         Ok(reason) => RunRecord::of(sim, reason.name(), reason.describe(), wall_time),
         Err(error) => RunRecord::of(sim, "failed", &error.to_string(), wall_time),
     };
-    record.write(&folder, &case.name)?;
+    record.write(folder, &case.name)?;
     let reason = match outcome {
         Ok(reason) => reason,
         Err(error) => {
@@ -201,7 +212,7 @@ fn run_simulation<const D: usize>(
             .unwrap_or_else(|_| writer.series_path()),
         peak_memory: peak_memory(),
         profile: *sim.profile(),
-        output_time: frames.seconds(),
+        output_time: frames.seconds() + output.checkpoint_seconds(),
     })
 }
 

@@ -113,4 +113,15 @@ pub enum RunError {
         /// The I/O error.
         cause: std::io::Error,
     },
+    /// A checkpoint cannot be read or used.
+    #[error("checkpoint {path}: {reason}")]
+    Checkpoint {
+        /// The checkpoint file (or the folder searched for one).
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+    /// A restart with a case that differs from the checkpointed one in more than `time.end`.
+    #[error("restart refused: {0}")]
+    Incompatible(CaseError),
 }

@@ -12,9 +12,10 @@
 //! discrete differential operators, [`collision`], [`free_surface`] and [`pressure`] are the stages
 //! of [`scheme::step`], and [`simulation::Simulation`] owns the state and the reusable buffers.
 //! [`case`] turns a TOML case file into a validated [`case::Case`]; [`run`] is the run loop the
-//! command line and the Python package share; [`io`] writes ParaView files.
+//! command line and the Python package share; [`io`] writes ParaView files; [`checkpoint`] saves and restores a run.
 
 pub mod case;
+pub mod checkpoint;
 pub mod collision;
 pub mod domain;
 pub mod error;

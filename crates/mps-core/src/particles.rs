@@ -30,6 +30,17 @@ impl ParticleKind {
         }
     }
 
+    /// The kind of a [`ParticleKind::code`], if it is one.
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            0 => Some(ParticleKind::Fluid),
+            2 => Some(ParticleKind::Wall),
+            3 => Some(ParticleKind::DummyWall),
+            -1 => Some(ParticleKind::Ghost),
+            _ => None,
+        }
+    }
+
     /// Whether the particle interacts at all (every kind but [`ParticleKind::Ghost`]).
     pub fn is_active(self) -> bool {
         self != ParticleKind::Ghost

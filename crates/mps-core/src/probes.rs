@@ -69,6 +69,8 @@ pub struct ProbeOutput {
     path: PathBuf,
     file: std::io::BufWriter<std::fs::File>,
     spacing: f64,
+    bytes: u64,
+    resumed: bool,
 }
 
 impl ProbeOutput {
@@ -97,13 +99,61 @@ impl ProbeOutput {
         }
         header.push('\n');
         file.write_all(header.as_bytes()).map_err(io)?;
+        file.flush().map_err(io)?;
         Ok(ProbeOutput {
             probes: probes.to_vec(),
             interval: interval.max(1),
             path,
             file,
             spacing,
+            bytes: header.len() as u64,
+            resumed: false,
         })
+    }
+
+    /// Continues the CSV file of a checkpointed run: it is cut back to its first `bytes` bytes
+    /// (its length at the checkpoint) and rows are appended; no row for the starting state.
+    pub fn resume(
+        folder: &Path,
+        name: &str,
+        probes: &[PressureProbe],
+        interval: u64,
+        spacing: f64,
+        bytes: u64,
+    ) -> Result<Self, RunError> {
+        let path = folder.join(format!("{name}_pressure.csv"));
+        let io = |cause| RunError::Output {
+            path: path.clone(),
+            cause,
+        };
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(io)?;
+        let length = file.metadata().map_err(io)?.len();
+        if length < bytes {
+            return Err(RunError::Checkpoint {
+                path: path.clone(),
+                reason: format!(
+                    "the probe file has {length} bytes, fewer than the {bytes} it had at the checkpoint"
+                ),
+            });
+        }
+        file.set_len(bytes).map_err(io)?;
+        Ok(ProbeOutput {
+            probes: probes.to_vec(),
+            interval: interval.max(1),
+            path,
+            file: std::io::BufWriter::new(file),
+            spacing,
+            bytes,
+            resumed: true,
+        })
+    }
+
+    /// Bytes written to the CSV file (all flushed).
+    pub fn bytes(&self) -> u64 {
+        self.bytes
     }
 
     /// The CSV path.
@@ -127,12 +177,17 @@ impl ProbeOutput {
             cause,
         };
         self.file.write_all(line.as_bytes()).map_err(io)?;
-        self.file.flush().map_err(io)
+        self.file.flush().map_err(io)?;
+        self.bytes += line.len() as u64;
+        Ok(())
     }
 }
 
 impl<const D: usize> Observer<D> for ProbeOutput {
     fn start(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+        if self.resumed {
+            return Ok(());
+        }
         self.row(sim)
     }
 

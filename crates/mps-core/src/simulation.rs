@@ -1,12 +1,14 @@
 //! A running simulation: particles, parameters, time, and the workspace the step reuses.
 
 use crate::case::{geometry, Case};
+use crate::checkpoint::Checkpoint;
 use crate::collision::CollisionModel;
 use crate::domain::Domain;
 use crate::error::RunError;
 use crate::measures;
 use crate::operators::Kernel;
-use crate::particles::{Particles, Vector};
+use crate::particles::{ParticleKind, Particles, Vector};
+use std::path::PathBuf;
 use crate::run::RunawayGuard;
 use crate::scheme::{self, SchemeParameters, StageProfile, StepError, StepReport, Workspace};
 use crate::time::TimeStepping;
@@ -117,6 +119,36 @@ impl<const D: usize> Simulation<D> {
             profile: StageProfile::default(),
             guard,
         }
+    }
+
+    /// The simulation of `case` continued from `checkpoint` (taken from a run of the same case,
+    /// see [`Checkpoint::check_case`]): the state it holds on the constants, domain and guard
+    /// built from the case, so that stepping on is bitwise the uninterrupted run. The checkpoint's
+    /// fixed particles must be those the case generates.
+    pub fn resume(case: &Case, checkpoint: &Checkpoint) -> Result<Self, RunError> {
+        let refuse = |reason: String| RunError::Checkpoint {
+            path: PathBuf::from(&checkpoint.case_name),
+            reason,
+        };
+        let particles = checkpoint.particles::<D>().map_err(refuse)?;
+        let mut sim = Simulation::from_case(case);
+        let fixed = |s: &Particles<D>| -> Vec<(usize, [u64; D])> {
+            (0..s.len())
+                .filter(|&i| matches!(s.kind[i], ParticleKind::Wall | ParticleKind::DummyWall))
+                .map(|i| (i, s.position[i].data.0[0].map(f64::to_bits)))
+                .collect()
+        };
+        if particles.len() != sim.particles.len() || fixed(&particles) != fixed(&sim.particles) {
+            return Err(refuse(format!(
+                "its {} particles are not those of the case's geometry ({} particles)",
+                particles.len(),
+                sim.particles.len()
+            )));
+        }
+        sim.particles = particles;
+        sim.time = checkpoint.time;
+        sim.statistics = checkpoint.statistics;
+        Ok(sim)
     }
 
     /// Particle state.
@@ -265,5 +297,13 @@ impl DynSimulation {
             2 => DynSimulation::Two(Simulation::from_case(case)),
             _ => DynSimulation::Three(Simulation::from_case(case)),
         }
+    }
+
+    /// [`Simulation::resume`] in the case's dimension.
+    pub fn resume(case: &Case, checkpoint: &Checkpoint) -> Result<Self, RunError> {
+        Ok(match case.dimension {
+            2 => DynSimulation::Two(Simulation::resume(case, checkpoint)?),
+            _ => DynSimulation::Three(Simulation::resume(case, checkpoint)?),
+        })
     }
 }

@@ -55,7 +55,7 @@ impl PyCase {
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         Case::from_path(&path)
             .map(|inner| PyCase { inner })
-            .map_err(|e| case_error(py, e))
+            .map_err(|e| case_error(py, &e))
     }
 
     /// Validates TOML text; `folder` anchors relative paths (the output folder).
@@ -64,7 +64,7 @@ impl PyCase {
     fn from_toml_str(py: Python<'_>, text: &str, name: &str, folder: &str) -> PyResult<Self> {
         Case::from_toml(text, name, Path::new(folder))
             .map(|inner| PyCase { inner })
-            .map_err(|e| case_error(py, e))
+            .map_err(|e| case_error(py, &e))
     }
 
     /// A new case with dotted keys set (`{"time.end": 0.5}`); raises `CaseError` naming the key.
@@ -76,7 +76,7 @@ impl PyCase {
         self.inner
             .replace(&pairs)
             .map(|inner| PyCase { inner })
-            .map_err(|e| case_error(py, e))
+            .map_err(|e| case_error(py, &e))
     }
 
     /// The case name.

@@ -44,8 +44,8 @@ fn with_attributes<'py>(py: Python<'py>, error: PyErr, attributes: &[(&str, Py<P
 }
 
 /// `CaseError` for a core case error.
-pub(crate) fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
-    let (key, value, reason) = match &e {
+pub(crate) fn case_error(py: Python<'_>, e: &CaseError) -> PyErr {
+    let (key, value, reason) = match e {
         CaseError::Invalid { key, value, reason } => (key.clone(), value.clone(), reason.clone()),
         CaseError::Read { path, cause } => {
             ("path".into(), path.display().to_string(), cause.to_string())
@@ -67,8 +67,12 @@ pub(crate) fn case_error(py: Python<'_>, e: CaseError) -> PyErr {
     with_attributes(py, error, &attributes)
 }
 
-/// `RunError` for a core run error, at `step` and `time` when the error does not say.
+/// `RunError` for a core run error, at `step` and `time` when the error does not say; a restart
+/// refused for a changed case key is a `CaseError`.
 pub(crate) fn run_error(py: Python<'_>, e: &RunError, step: u64, time: f64) -> PyErr {
+    if let RunError::Incompatible(case) = e {
+        return case_error(py, case);
+    }
     let (step, time) = match e {
         RunError::Solve { step, time, .. }
         | RunError::NonFinite { step, time, .. }

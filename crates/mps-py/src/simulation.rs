@@ -3,6 +3,7 @@
 use crate::case::PyCase;
 use crate::errors::run_error;
 use mps_core::case::Case;
+use mps_core::checkpoint::{Checkpoint, OutputState};
 use mps_core::io::{CaseOutput, RunRecord};
 use mps_core::run::{Observer, RunControl, StopReason};
 use mps_core::scheme::StepReport;
@@ -75,15 +76,7 @@ impl PySimulation {
     #[new]
     #[pyo3(signature = (case, threads = None))]
     fn new(case: &PyCase, threads: Option<usize>) -> PyResult<Self> {
-        if threads == Some(0) {
-            return Err(PyValueError::new_err(
-                "threads must be at least 1 (None: all cores)",
-            ));
-        }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.unwrap_or(0))
-            .build()
-            .map_err(|e| PyValueError::new_err(format!("cannot start the worker threads: {e}")))?;
+        let pool = thread_pool(threads)?;
         let case = case.inner.clone();
         let inner = pool.install(|| DynSimulation::from_case(&case));
         Ok(PySimulation {
@@ -92,6 +85,42 @@ impl PySimulation {
             pool,
             last: None,
         })
+    }
+
+    /// The simulation of `case` continued from the checkpoint file at `path` (written by
+    /// `save_checkpoint` or a run's output); `case` may differ from the checkpointed case only in
+    /// `time.end` (else `CaseError` naming the key). Stepping on is bitwise the uninterrupted run.
+    #[staticmethod]
+    #[pyo3(signature = (case, path, threads = None))]
+    fn load_checkpoint(
+        py: Python<'_>,
+        case: &PyCase,
+        path: std::path::PathBuf,
+        threads: Option<usize>,
+    ) -> PyResult<Self> {
+        let pool = thread_pool(threads)?;
+        let case = case.inner.clone();
+        let resumed = Checkpoint::read(&path).and_then(|saved| {
+            saved.check_case(&case).map_err(RunError::Incompatible)?;
+            pool.install(|| DynSimulation::resume(&case, &saved))
+        });
+        let inner = resumed.map_err(|e| run_error(py, &e, 0, 0.0))?;
+        Ok(PySimulation {
+            case,
+            inner,
+            pool,
+            last: None,
+        })
+    }
+
+    /// Writes the whole state to a checkpoint file at `path` (a temporary file renamed into
+    /// place), from which `Simulation.load_checkpoint` continues.
+    fn save_checkpoint(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<()> {
+        let (time, step) = self.time_and_step();
+        let saved = with_simulation!(&self.inner, s => Checkpoint::of(s, &self.case, OutputState::default()));
+        saved
+            .write(&path)
+            .map_err(|e| run_error(py, &e, step, time))
     }
 
     /// Takes one step; raises `RunError` if it fails.
@@ -107,11 +136,13 @@ impl PySimulation {
     /// Runs to the case's end time, or to `until` [s], or for `steps` more steps, with the runaway
     /// guard (unless `keep_going`), calling `callback(step, time)` every `every` steps and writing
     /// the case's output files when `output` is true (into a folder holding no other run's files,
-    /// unless `overwrite`: then those are removed first). Returns why it stopped: `"finished"`,
+    /// unless `overwrite`: then those are removed first; with `restart` the run in that folder
+    /// continues from its newest checkpoint, replacing this simulation's state, and what it wrote
+    /// after that checkpoint is dropped). Returns why it stopped: `"finished"`,
     /// `"limit"` or `"interrupted"`. Ctrl-C stops it after the step in progress with
     /// `KeyboardInterrupt`; an exception in the callback propagates the same way; the simulation
     /// stays at its last completed step.
-    #[pyo3(signature = (until = None, steps = None, every = 1, callback = None, output = false, keep_going = false, overwrite = false))]
+    #[pyo3(signature = (until = None, steps = None, every = 1, callback = None, output = false, keep_going = false, overwrite = false, restart = false))]
     #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
@@ -123,19 +154,35 @@ impl PySimulation {
         output: bool,
         keep_going: bool,
         overwrite: bool,
+        restart: bool,
     ) -> PyResult<&'static str> {
         if every == 0 {
             return Err(PyValueError::new_err("every must be at least 1"));
         }
+        if restart && (overwrite || !output) {
+            return Err(PyValueError::new_err(
+                "restart needs output=True and excludes overwrite=True",
+            ));
+        }
         let (time, step) = self.time_and_step();
-        let mut files = if output {
-            Some(
-                CaseOutput::create(&self.case, &self.case.output_folder, overwrite)
+        let folder = &self.case.output_folder;
+        let mut files = match (output, restart) {
+            (false, _) => None,
+            (true, false) => Some(
+                CaseOutput::create(&self.case, folder, overwrite)
                     .map_err(|e| run_error(py, &e, step, time))?,
-            )
-        } else {
-            None
+            ),
+            (true, true) => {
+                let (case, pool) = (&self.case, &self.pool);
+                let resumed = CaseOutput::resume(case, folder).and_then(|(files, saved)| {
+                    Ok((files, pool.install(|| DynSimulation::resume(case, &saved))?))
+                });
+                let (files, inner) = resumed.map_err(|e| run_error(py, &e, step, time))?;
+                self.inner = inner;
+                Some(files)
+            }
         };
+        let step = self.time_and_step().1;
         let stop = AtomicBool::new(false);
         let error = Mutex::new(None);
         let mut observer = Callback {
@@ -307,6 +354,11 @@ impl PySimulation {
             self.case.name
         )
     }
+}
+
+/// The core's pool of `threads` threads (None: one per core); its refusals as `ValueError`.
+fn thread_pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
+    mps_core::run::thread_pool(threads).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// `(N, D)` float64 array of vectors.

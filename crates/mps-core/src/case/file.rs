@@ -359,4 +359,17 @@ pub struct OutputFile {
     pub interval: Option<u64>,
     /// Fields (default all).
     pub fields: Option<Vec<Field>>,
+    /// Checkpoints (`{ interval, keep }`).
+    #[serde(default)]
+    pub checkpoint: CheckpointFile,
+}
+
+/// `[output] checkpoint = { interval = 1000, keep = 2 }`.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckpointFile {
+    /// Steps between checkpoints (default 1000).
+    pub interval: Option<u64>,
+    /// Checkpoints kept, the newest (default 2).
+    pub keep: Option<usize>,
 }

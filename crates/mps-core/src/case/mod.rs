@@ -60,6 +60,10 @@ pub struct Case {
     pub probes: Vec<crate::probes::PressureProbe>,
     /// Steps between probe rows.
     pub probe_interval: u64,
+    /// Steps between checkpoints (one is also written when a run stops).
+    pub checkpoint_interval: u64,
+    /// How many checkpoints are kept (the newest).
+    pub checkpoint_keep: usize,
     /// The TOML text (for [`Case::replace`]).
     pub(crate) source: String,
     /// The folder relative paths resolve against.

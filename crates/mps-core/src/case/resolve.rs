@@ -688,6 +688,22 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             "must be at least 1 step",
         ));
     }
+    let checkpoint_interval = file.output.checkpoint.interval.unwrap_or(1000);
+    let checkpoint_keep = file.output.checkpoint.keep.unwrap_or(2);
+    if checkpoint_interval == 0 {
+        return Err(CaseError::invalid(
+            "output.checkpoint.interval",
+            0,
+            "must be at least 1 step",
+        ));
+    }
+    if checkpoint_keep == 0 {
+        return Err(CaseError::invalid(
+            "output.checkpoint.keep",
+            0,
+            "at least one checkpoint is kept (the newest)",
+        ));
+    }
     let output_folder = folder.join(
         file.output
             .folder
@@ -725,6 +741,8 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             }
             interval => interval.unwrap_or(1),
         },
+        checkpoint_interval,
+        checkpoint_keep,
         tanks,
         source: String::new(),
         folder: folder.to_owned(),

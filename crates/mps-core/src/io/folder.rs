@@ -1,7 +1,8 @@
 //! An output folder owned by one run: an OS lock on `.mps.lock` for the run's lifetime (released by
 //! the OS however the process ends, so a `kill -9` leaves no stale lock) and a manifest
 //! `mps_run.json` naming the run. A folder that holds another run's files is refused unless the
-//! run is asked to overwrite them, which first removes them.
+//! run is asked to overwrite them, which first removes them, or to continue that run
+//! ([`Claim::Restart`]).
 
 use crate::error::RunError;
 use std::path::{Path, PathBuf};
@@ -15,6 +16,17 @@ const LOCK: &str = ".mps.lock";
 pub struct OutputFolder {
     path: PathBuf,
     _lock: std::fs::File,
+}
+
+/// How a run takes its output folder.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Claim {
+    /// A new run: a folder holding another run's files is refused.
+    New,
+    /// A new run that first removes the files of the run the folder holds.
+    Overwrite,
+    /// The continuation of the run of the same case the folder holds (its files stay).
+    Restart,
 }
 
 /// The files of a run of `case` in `folder`: `<case>.pvd`, `<case>_*` and the manifest.
@@ -38,10 +50,11 @@ fn manifest_case(text: &str) -> Option<String> {
 }
 
 impl OutputFolder {
-    /// Claims `folder` for a run of case `case`: refused while another run holds it, and when it
-    /// holds a previous run's files (its manifest, or `<case>.pvd`) unless `overwrite`, which
-    /// removes them first.
-    pub fn claim(folder: &Path, case: &str, overwrite: bool) -> Result<Self, RunError> {
+    /// Claims `folder` for a run of case `case`: refused while another run holds it; when it holds
+    /// a previous run's files (its manifest, or `<case>.pvd`), refused for a [`Claim::New`] run,
+    /// removed first for [`Claim::Overwrite`], kept for [`Claim::Restart`] (which needs a
+    /// previous run of the same case).
+    pub fn claim(folder: &Path, case: &str, claim: Claim) -> Result<Self, RunError> {
         let io = |cause| RunError::Output {
             path: folder.to_owned(),
             cause,
@@ -72,17 +85,31 @@ impl OutputFolder {
             Err(_) if folder.join(format!("{case}.pvd")).exists() => Some(case.to_owned()),
             Err(_) => None,
         };
-        if let Some(previous) = previous {
-            if !overwrite {
+        match (claim, previous) {
+            (Claim::Restart, Some(previous)) if previous != case => {
+                return Err(refuse(format!(
+                    "it holds the output of a run of case `{previous}`, not `{case}`"
+                )))
+            }
+            (Claim::Restart, None) => {
+                return Err(refuse(format!(
+                    "it holds no run of case `{case}` to continue"
+                )))
+            }
+            (Claim::New, Some(previous)) => {
                 return Err(refuse(format!(
                     "it holds the output of a run of case `{previous}`; choose another folder \
-                     (--output) or pass --overwrite to remove that run's files first"
-                )));
+                     (--output), pass --overwrite to remove that run's files first, or --restart \
+                     to continue it"
+                )))
             }
-            for file in run_files(folder, &previous).map_err(io)? {
-                std::fs::remove_file(&file)
-                    .map_err(|cause| RunError::Output { path: file, cause })?;
+            (Claim::Overwrite, Some(previous)) => {
+                for file in run_files(folder, &previous).map_err(io)? {
+                    std::fs::remove_file(&file)
+                        .map_err(|cause| RunError::Output { path: file, cause })?;
+                }
             }
+            (_, None) | (Claim::Restart, Some(_)) => {}
         }
         let started = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)

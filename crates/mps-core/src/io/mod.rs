@@ -1,12 +1,14 @@
 //! ParaView output: one VTU file per frame and a `.pvd` series rewritten after every frame;
 //! [`FrameOutput`] is the frame rule of a run.
 
+mod case_output;
 mod folder;
 mod pvd;
 mod summary;
 mod vtu;
 
-pub use folder::{OutputFolder, MANIFEST};
+pub use case_output::CaseOutput;
+pub use folder::{Claim, OutputFolder, MANIFEST};
 pub use pvd::Series;
 pub use summary::RunRecord;
 pub use vtu::write_vtu;
@@ -42,6 +44,55 @@ impl FrameWriter {
             fields: fields.to_vec(),
             series: Series::default(),
         })
+    }
+
+    /// Continues the series of a checkpointed run: `frames` are the frames it had listed; every
+    /// later frame file of the series and a diagnostic frame are removed, and the `.pvd` is
+    /// rewritten to list `frames`.
+    pub fn resume(
+        folder: &Path,
+        name: &str,
+        fields: &[Field],
+        frames: &[(f64, String)],
+    ) -> Result<Self, RunError> {
+        let io = |cause| RunError::Output {
+            path: folder.to_owned(),
+            cause,
+        };
+        let listed: std::collections::HashSet<&str> = frames.iter().map(|f| f.1.as_str()).collect();
+        let prefix = format!("{name}_");
+        for entry in std::fs::read_dir(folder).map_err(io)? {
+            let entry = entry.map_err(io)?;
+            let file = entry.file_name().to_string_lossy().into_owned();
+            let frame = file
+                .strip_prefix(&prefix)
+                .and_then(|f| f.strip_suffix(".vtu"))
+                .is_some_and(|k| k == "failed" || k.bytes().all(|b| b.is_ascii_digit()));
+            if frame && !listed.contains(file.as_str()) {
+                let path = entry.path();
+                std::fs::remove_file(&path).map_err(|cause| RunError::Output { path, cause })?;
+            }
+        }
+        let writer = FrameWriter {
+            folder: folder.to_owned(),
+            name: name.to_owned(),
+            fields: fields.to_vec(),
+            series: Series::from_frames(frames.to_vec()),
+        };
+        let series = writer.series_path();
+        writer
+            .series
+            .write(&series)
+            .map_err(|cause| RunError::Output {
+                path: series,
+                cause,
+            })?;
+        Ok(writer)
+    }
+
+    /// The series written so far.
+    pub fn series(&self) -> &Series {
+        &self.series
     }
 
     /// Number of frames written.
@@ -99,6 +150,7 @@ pub struct FrameOutput {
     writer: FrameWriter,
     interval: u64,
     last_frame_step: Option<u64>,
+    resumed: bool,
     seconds: f64,
     diagnostic: Option<PathBuf>,
 }
@@ -110,9 +162,25 @@ impl FrameOutput {
             writer,
             interval: interval.max(1),
             last_frame_step: None,
+            resumed: false,
             seconds: 0.0,
             diagnostic: None,
         }
+    }
+
+    /// The frame rule continuing a checkpointed run whose last frame was at `last_frame_step`:
+    /// no initial frame (the run's state at the start is already written or is not a frame step).
+    pub fn resume(writer: FrameWriter, interval: u64, last_frame_step: Option<u64>) -> Self {
+        FrameOutput {
+            last_frame_step,
+            resumed: true,
+            ..FrameOutput::new(writer, interval)
+        }
+    }
+
+    /// The step of the last frame written.
+    pub fn last_frame_step(&self) -> Option<u64> {
+        self.last_frame_step
     }
 
     /// The writer (frames written, the series path).
@@ -141,6 +209,9 @@ impl FrameOutput {
 
 impl<const D: usize> Observer<D> for FrameOutput {
     fn start(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+        if self.resumed {
+            return Ok(());
+        }
         self.frame(sim)
     }
 
@@ -164,56 +235,5 @@ impl<const D: usize> Observer<D> for FrameOutput {
         self.seconds += clock.elapsed().as_secs_f64();
         self.diagnostic = Some(written?);
         Ok(())
-    }
-}
-
-/// The output a case asks for, as the observers of one run: its frames ([`FrameOutput`]) and, when
-/// it has probes, their CSV series ([`crate::probes::ProbeOutput`]). The command line and the
-/// Python package both write a run's files through this.
-#[derive(Debug)]
-pub struct CaseOutput {
-    /// The frames.
-    pub frames: FrameOutput,
-    /// The probe series, if the case has probes.
-    pub probes: Option<crate::probes::ProbeOutput>,
-    /// The claimed folder (its lock lasts as long as the output).
-    pub folder: OutputFolder,
-}
-
-impl CaseOutput {
-    /// Claims `folder` ([`OutputFolder::claim`], `overwrite` as there) and creates the output of
-    /// `case` in it.
-    pub fn create(
-        case: &crate::case::Case,
-        folder: &Path,
-        overwrite: bool,
-    ) -> Result<Self, RunError> {
-        let claimed = OutputFolder::claim(folder, &case.name, overwrite)?;
-        let writer = FrameWriter::create(folder, &case.name, &case.output_fields)?;
-        let probes = (!case.probes.is_empty())
-            .then(|| {
-                crate::probes::ProbeOutput::create(
-                    folder,
-                    &case.name,
-                    &case.probes,
-                    case.probe_interval,
-                    case.spacing,
-                )
-            })
-            .transpose()?;
-        Ok(CaseOutput {
-            frames: FrameOutput::new(writer, case.output_interval),
-            probes,
-            folder: claimed,
-        })
-    }
-
-    /// The observers to hand to [`crate::run::run`].
-    pub fn observers<const D: usize>(&mut self) -> Vec<&mut dyn Observer<D>> {
-        let mut observers: Vec<&mut dyn Observer<D>> = vec![&mut self.frames];
-        if let Some(p) = self.probes.as_mut() {
-            observers.push(p);
-        }
-        observers
     }
 }

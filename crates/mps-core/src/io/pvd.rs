@@ -10,6 +10,16 @@ pub struct Series {
 }
 
 impl Series {
+    /// The series of these frames.
+    pub fn from_frames(frames: Vec<(f64, String)>) -> Self {
+        Series { frames }
+    }
+
+    /// The frames: `(time, file name)`.
+    pub fn frames(&self) -> &[(f64, String)] {
+        &self.frames
+    }
+
     /// Number of frames.
     pub fn len(&self) -> usize {
         self.frames.len()

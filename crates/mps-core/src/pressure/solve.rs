@@ -146,6 +146,24 @@ fn relative_residual(matrix: SparseRowMatRef<'_, u32, f64>, rhs: &[f64], x: &[f6
 }
 
 impl Solver {
+    /// One of each solver option, named: CG with each preconditioner (tolerance 1e-8, warm
+    /// start) and the direct solver. The list the determinism and restart tests enumerate.
+    pub fn variants() -> Vec<(&'static str, Solver)> {
+        let cg = |preconditioner| Solver::ConjugateGradient {
+            preconditioner,
+            tolerance: 1e-8,
+            max_iterations: 10_000,
+            warm_start: true,
+        };
+        vec![
+            ("cg", cg(Preconditioner::None)),
+            ("cg_jacobi", cg(Preconditioner::Jacobi)),
+            ("cg_ic0", cg(Preconditioner::IncompleteCholesky)),
+            ("cg_multigrid", cg(Preconditioner::Multigrid)),
+            ("direct", Solver::Direct),
+        ]
+    }
+
     /// Whether `solve` uses the incoming `solution` as its initial guess.
     pub fn warm_starts(&self) -> bool {
         matches!(

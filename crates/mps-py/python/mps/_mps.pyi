@@ -58,6 +58,11 @@ class Simulation:
     """A running simulation on its own thread pool."""
 
     def __new__(cls, case: Case, threads: Optional[int] = None) -> Simulation: ...
+    @staticmethod
+    def load_checkpoint(
+        case: Case, path: Union[str, PathLike[str]], threads: Optional[int] = None
+    ) -> Simulation: ...
+    def save_checkpoint(self, path: Union[str, PathLike[str]]) -> None: ...
     def step(self) -> Dict[str, Any]: ...
     def run(
         self,
@@ -68,6 +73,7 @@ class Simulation:
         output: bool = False,
         keep_going: bool = False,
         overwrite: bool = False,
+        restart: bool = False,
     ) -> Literal["finished", "limit", "interrupted"]: ...
     @property
     def time(self) -> float: ...
