@@ -571,6 +571,11 @@ fn sigint_and_sigterm_stop_the_run_with_130_and_143_and_a_valid_series() {
         assert_eq!(status.code(), Some(code), "SIG{signal}");
         let record = summary(&out, "dam_break_2d");
         assert!(record.contains("\"status\": \"interrupted\""), "{record}");
+        let checkpoint = std::fs::read_dir(&out)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name().to_string_lossy().ends_with(".mpsck"));
+        assert!(checkpoint, "SIG{signal}: no checkpoint written");
         let pvd = std::fs::read_to_string(out.join("dam_break_2d.pvd")).unwrap();
         let listed = pvd.matches("<DataSet").count();
         assert!(listed >= 2, "{pvd}");

@@ -92,6 +92,33 @@ def test_output_writes_the_same_files_as_the_cli(tmp_path, run_cli):
     assert summary["status"] == "finished" and summary["steps"] == 30
 
 
+def test_a_loaded_checkpoint_steps_on_bitwise_and_a_run_restarts_from_its_folder(tmp_path):
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
+    whole = mps.Simulation(case, threads=1)
+    whole.run(steps=40)
+    first = mps.Simulation(case, threads=1)
+    first.run(steps=20)
+    first.save_checkpoint(tmp_path / "at20.mpsck")
+    continued = mps.Simulation.load_checkpoint(case, tmp_path / "at20.mpsck", threads=2)
+    assert continued.step_count == 20
+    continued.run(steps=20)
+    for name in ("positions", "velocities", "pressure"):
+        assert np.array_equal(getattr(whole, name), getattr(continued, name)), name
+    with pytest.raises(mps.CaseError) as changed:
+        mps.Simulation.load_checkpoint(case.replace({"physics.density": 998.0}), tmp_path / "at20.mpsck")
+    assert changed.value.key == "physics.density"
+    with pytest.raises(mps.RunError):
+        mps.Simulation.load_checkpoint(case, tmp_path / "missing.mpsck")
+    short = case.replace({"output.folder": str(tmp_path / "run"), "time.end": 0.04})
+    mps.Simulation(short, threads=1).run(output=True)
+    longer = short.replace({"time.end": 0.08})
+    resumed = mps.Simulation(longer, threads=1)
+    assert resumed.run(output=True, restart=True) == "finished"
+    assert resumed.step_count == 80
+    with pytest.raises(ValueError):
+        resumed.run(restart=True)
+
+
 def test_errors_are_mps_errors_with_their_details(tmp_path):
     with pytest.raises(mps.CaseError) as missing:
         mps.Case.from_toml(tmp_path / "nope.toml")
@@ -114,6 +141,8 @@ def test_errors_are_mps_errors_with_their_details(tmp_path):
     assert failed.value.step == 1 and "tolerance" in failed.value.reason
     with pytest.raises(ValueError):
         mps.Simulation(case, threads=0)
+    with pytest.raises(ValueError):
+        mps.Simulation(case, threads=100_000)
     with pytest.raises(ValueError):
         mps.Simulation(case).run(every=0)
 

@@ -325,6 +325,11 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         case.output_folder.display(),
         case.output_fields
     );
+    let _ = writeln!(
+        t,
+        "  checkpoints: every {} steps and when a run stops, the newest {} kept",
+        case.checkpoint_interval, case.checkpoint_keep
+    );
     let g = sim.guard();
     let _ = writeln!(
         t,

@@ -329,24 +329,31 @@ impl Checkpoint {
 }
 
 /// The first key (dotted) whose values differ, with its old and new values as written
-/// (`unset` where a table lacks it).
+/// (`unset` where a table lacks it); a table one side lacks counts as empty.
 fn first_difference(
     old: &toml::Table,
     new: &toml::Table,
     prefix: &str,
 ) -> Option<(String, String, String)> {
+    fn table<'t>(v: Option<&'t toml::Value>, empty: &'t toml::Table) -> Option<&'t toml::Table> {
+        match v {
+            None => Some(empty),
+            Some(toml::Value::Table(t)) => Some(t),
+            Some(_) => None,
+        }
+    }
     let mut keys: Vec<&String> = old.keys().chain(new.keys()).collect();
     keys.sort();
     keys.dedup();
     let show = |v: Option<&toml::Value>| v.map_or("unset".to_owned(), |v| v.to_string());
+    let empty = toml::Table::new();
     keys.into_iter().find_map(|key| {
         let path = format!("{prefix}{key}");
-        match (old.get(key), new.get(key)) {
-            (Some(toml::Value::Table(a)), Some(toml::Value::Table(b))) => {
-                first_difference(a, b, &format!("{path}."))
-            }
-            (a, b) if a == b => None,
-            (a, b) => Some((path, show(a), show(b))),
+        let (a, b) = (old.get(key), new.get(key));
+        match (table(a, &empty), table(b, &empty)) {
+            _ if a == b => None,
+            (Some(ta), Some(tb)) => first_difference(ta, tb, &format!("{path}.")),
+            _ => Some((path, show(a), show(b))),
         }
     })
 }
