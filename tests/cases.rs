@@ -88,7 +88,7 @@ fn cli_run_writes_a_valid_series_of_frames() {
 
 #[test]
 fn cli_check_prints_particle_counts_without_running() {
-    let text = mps_cli::check(&common::root().join("cases/dam_break_2d.toml")).unwrap();
+    let text = mps_cli::check(&common::root().join("cases/dam_break_2d.toml"), &[]).unwrap();
     assert!(
         text.contains("1250 fluid, 456 wall, 456 dummy wall (2162 total)"),
         "{text}"
@@ -497,6 +497,32 @@ fn sizes_radii_and_thread_counts_that_cannot_run_are_refused_before_allocating()
         .unwrap_err()
         .to_string();
     assert!(error.contains("threads = 100000"), "{error}");
+}
+
+#[test]
+fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
+    let case = common::root().join("cases/dam_break_2d.toml");
+    let set = |items: &[&str]| {
+        let items: Vec<String> = items.iter().map(|s| s.to_string()).collect();
+        mps_cli::check(&case, &items).map_err(|e| e.to_string())
+    };
+    let text = set(&["time.end=0.25", "scheme.preset=book"]).unwrap();
+    assert!(text.contains("end 0.25 s") && text.contains("preset Book"), "{text}");
+    let error = set(&["limits.memory_gib=0.0001"]).unwrap_err();
+    assert!(
+        error.contains("spacing") && error.contains("limits.memory_gib"),
+        "{error}"
+    );
+    let error = set(&["limits.memory_gib=-1"]).unwrap_err();
+    assert!(error.contains("limits.memory_gib = -1.0"), "{error}");
+    assert!(set(&["time.end"]).unwrap_err().contains("KEY=VALUE"));
+    let error = set(&["scheme.compressiblity=1e-7"]).unwrap_err();
+    assert!(error.contains("compressiblity"), "{error}");
+    let case = case.to_str().unwrap();
+    assert_eq!(cli(&["check", case, "--set", "time.end=0"]), 2);
+    // A geometry too large for the machine runs once the limit is raised (checked, not run).
+    let huge = ["spacing=0.0002", "limits.memory_gib=1e6"];
+    assert!(set(&huge).unwrap().contains("particles:"));
 }
 
 /// The run summary of `folder` for case `name`.

@@ -39,6 +39,9 @@ enum Command {
     Check {
         /// Case file (TOML).
         case: PathBuf,
+        /// Set a case-file key first, e.g. `--set time.end=0.5` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
 }
 
@@ -50,6 +53,10 @@ struct RunArgs {
     /// Worker threads, at least 1 (default: all cores).
     #[arg(long)]
     threads: Option<std::num::NonZeroUsize>,
+    /// Set a case-file key, e.g. `--set time.end=0.5 --set limits.memory_gib=64` (repeatable;
+    /// the value is TOML, or else a string).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
     /// Output folder (overrides the case file's `output.folder`).
     #[arg(long)]
     output: Option<PathBuf>,
@@ -78,9 +85,10 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
         }
     };
     let (result, usage_error) = match cli.command {
-        Some(Command::Check { case }) => {
-            (check(&case).map(|text| print!("{text}")).map(|()| 0), true)
-        }
+        Some(Command::Check { case, set }) => (
+            check(&case, &set).map(|text| print!("{text}")).map(|()| 0),
+            true,
+        ),
         Some(Command::Run(args)) => run_command(args),
         None => run_command(cli.run),
     };
@@ -151,6 +159,7 @@ fn run_command(args: RunArgs) -> (anyhow::Result<i32>, bool) {
         keep_going: args.keep_going,
         overwrite: args.overwrite,
         restart: args.restart,
+        set: args.set,
         stop: Some(stop),
     };
     let result = run(&case, &options).map(|summary| {

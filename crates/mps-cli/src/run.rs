@@ -29,6 +29,8 @@ pub struct RunOptions {
     pub overwrite: bool,
     /// Continue the run in the output folder from its newest checkpoint.
     pub restart: bool,
+    /// `KEY=VALUE` settings of case-file keys, applied before the case is validated.
+    pub set: Vec<String>,
     /// Stop between two steps once set (the CLI's signal handlers set it).
     pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
@@ -136,7 +138,7 @@ fn peak_memory() -> Option<u64> {
 /// frame; frames already written and the `.pvd` listing them stay valid.
 pub fn run(case_path: &Path, options: &RunOptions) -> anyhow::Result<RunSummary> {
     let start = Instant::now();
-    let case = Case::from_path(case_path)?;
+    let case = read_case(case_path, &options.set)?;
     let pool = mps_core::run::thread_pool(options.threads)?;
     let folder = options
         .output
@@ -216,9 +218,19 @@ fn run_simulation<const D: usize>(
     })
 }
 
-/// Validates `case_path` and describes the resolved case: parameters and particle counts by kind.
-pub fn check(case_path: &Path) -> anyhow::Result<String> {
-    let case = Case::from_path(case_path)?;
+/// The case at `case_path` with the `KEY=VALUE` settings applied.
+fn read_case(case_path: &Path, set: &[String]) -> Result<Case, mps_core::CaseError> {
+    let overrides = set
+        .iter()
+        .map(|s| mps_core::case::parse_override(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    Case::from_path_with(case_path, &overrides)
+}
+
+/// Validates `case_path` (with the `KEY=VALUE` settings `set`) and describes the resolved case:
+/// parameters and particle counts by kind.
+pub fn check(case_path: &Path, set: &[String]) -> anyhow::Result<String> {
+    let case = read_case(case_path, set)?;
     let simulation = DynSimulation::from_case(&case);
     Ok(with_simulation!(&simulation, sim => describe(&case, sim)))
 }

@@ -37,6 +37,17 @@ pub struct CaseFile {
     /// Probes.
     #[serde(default)]
     pub probes: ProbesFile,
+    /// Resource limits.
+    #[serde(default)]
+    pub limits: LimitsFile,
+}
+
+/// `[limits]`.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsFile {
+    /// Memory a run may use \[GiB\] (default: the memory available, `MemAvailable`).
+    pub memory_gib: Option<f64>,
 }
 
 /// `[probes]`.

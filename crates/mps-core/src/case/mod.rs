@@ -77,12 +77,8 @@ impl Case {
             path: path.to_owned(),
             cause,
         })?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "case".into());
         let folder = path.parent().unwrap_or(Path::new("."));
-        Case::from_toml(&text, &name, folder).map_err(|e| match e {
+        Case::from_toml(&text, &case_name(path), folder).map_err(|e| match e {
             CaseError::Parse { message, .. } => CaseError::Parse {
                 path: path.to_owned(),
                 message,
@@ -112,52 +108,99 @@ impl Case {
     /// `"time.end"`) set to its value, validated as a case file is. A key that names no case-file
     /// entry, or a value the entry does not accept, is an error naming the key.
     pub fn replace(&self, overrides: &[(String, toml::Value)]) -> Result<Case, CaseError> {
-        let mut table: toml::Table =
-            toml::from_str(&self.source).map_err(|e| CaseError::Parse {
-                path: PathBuf::from(&self.name),
-                message: e.to_string(),
-            })?;
-        for (key, value) in overrides {
-            let mut parts: Vec<&str> = key.split('.').collect();
-            let last = parts.pop().filter(|k| !k.is_empty()).ok_or_else(|| {
-                CaseError::invalid(key.as_str(), value, "is not a dotted case-file key")
-            })?;
-            let mut at = &mut table;
-            for part in parts {
-                at = at
-                    .entry(part)
-                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-                    .as_table_mut()
-                    .ok_or_else(|| {
-                        CaseError::invalid(key.as_str(), value, format!("`{part}` is not a table"))
-                    })?;
-            }
-            at.insert(last.to_owned(), value.clone());
-        }
-        let text = toml::to_string(&table).map_err(|e| {
-            CaseError::invalid(
-                "case",
-                &self.name,
-                format!("cannot write the case back: {e}"),
-            )
-        })?;
-        Case::from_toml(&text, &self.name, &self.folder).map_err(|e| match e {
-            // Name the key the user set when the parser's message is about it.
-            CaseError::Parse { path, message } => {
-                let named = overrides
-                    .iter()
-                    .find(|(k, _)| message.contains(k.rsplit('.').next().unwrap_or(k)))
-                    .map(|(k, v)| (k.clone(), v.to_string()));
-                match named {
-                    Some((key, value)) => CaseError::Invalid {
-                        key,
-                        value,
-                        reason: message,
-                    },
-                    None => CaseError::Parse { path, message },
-                }
-            }
-            other => other,
-        })
+        with_overrides(&self.source, &self.name, &self.folder, overrides)
     }
+
+    /// [`Case::from_path`] with each dotted key set to its value first, as [`Case::replace`] does
+    /// (the command line's `--set`): a file whose own values are refused can be corrected so.
+    pub fn from_path_with(
+        path: &Path,
+        overrides: &[(String, toml::Value)],
+    ) -> Result<Case, CaseError> {
+        if overrides.is_empty() {
+            return Case::from_path(path);
+        }
+        let text = std::fs::read_to_string(path).map_err(|cause| CaseError::Read {
+            path: path.to_owned(),
+            cause,
+        })?;
+        let folder = path.parent().unwrap_or(Path::new("."));
+        with_overrides(&text, &case_name(path), folder, overrides)
+    }
+}
+
+/// The case name of a file: its stem.
+fn case_name(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "case".into())
+}
+
+/// `KEY=VALUE` as a dotted key and a TOML value (`0.5`, `true`, `"text"`, `[1, 2]`, `{ kind = "fixed" }`);
+/// a value that is not TOML is taken as a string (`scheme.preset=book`).
+pub fn parse_override(text: &str) -> Result<(String, toml::Value), CaseError> {
+    let (key, value) = text.split_once('=').ok_or_else(|| {
+        CaseError::invalid("--set", text, "expected KEY=VALUE, e.g. time.end=0.5")
+    })?;
+    let key = key.trim();
+    if key.is_empty() {
+        return Err(CaseError::invalid("--set", text, "the key is empty"));
+    }
+    let value = value.trim();
+    let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(value.to_owned()));
+    Ok((key.to_owned(), parsed))
+}
+
+/// `text` with each dotted key set to its value, resolved as a case named `name`.
+fn with_overrides(
+    text: &str,
+    name: &str,
+    folder: &Path,
+    overrides: &[(String, toml::Value)],
+) -> Result<Case, CaseError> {
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| CaseError::Parse {
+        path: PathBuf::from(name),
+        message: e.to_string(),
+    })?;
+    for (key, value) in overrides {
+        let mut parts: Vec<&str> = key.split('.').collect();
+        let last = parts.pop().filter(|k| !k.is_empty()).ok_or_else(|| {
+            CaseError::invalid(key.as_str(), value, "is not a dotted case-file key")
+        })?;
+        let mut at = &mut table;
+        for part in parts {
+            at = at
+                .entry(part)
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                .as_table_mut()
+                .ok_or_else(|| {
+                    CaseError::invalid(key.as_str(), value, format!("`{part}` is not a table"))
+                })?;
+        }
+        at.insert(last.to_owned(), value.clone());
+    }
+    let text = toml::to_string(&table).map_err(|e| {
+        CaseError::invalid("case", name, format!("cannot write the case back: {e}"))
+    })?;
+    Case::from_toml(&text, name, folder).map_err(|e| match e {
+        // Name the key the user set when the parser's message is about it.
+        CaseError::Parse { path, message } => {
+            let named = overrides
+                .iter()
+                .find(|(k, _)| message.contains(k.rsplit('.').next().unwrap_or(k)))
+                .map(|(k, v)| (k.clone(), v.to_string()));
+            match named {
+                Some((key, value)) => CaseError::Invalid {
+                    key,
+                    value,
+                    reason: message,
+                },
+                None => CaseError::Parse { path, message },
+            }
+        }
+        other => other,
+    })
 }

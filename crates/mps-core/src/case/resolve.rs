@@ -548,12 +548,13 @@ fn memory_available() -> Option<f64> {
 
 /// Refuses, before anything is allocated, a fluid block without a lattice point and a geometry
 /// whose particle count passes the `u32` index range or whose memory estimate passes the memory
-/// available.
+/// limit (`limits.memory_gib` \[GiB\], else the memory available).
 fn check_size(
     dimension: usize,
     spacing: f64,
     tanks: &[Tank],
     fluid: &[FluidBlock],
+    memory_gib: Option<f64>,
 ) -> Result<(), CaseError> {
     for (k, b) in fluid.iter().enumerate() {
         let points: f64 = (0..dimension)
@@ -581,15 +582,20 @@ fn check_size(
         ));
     }
     let estimate = bound * BYTES_PER_PARTICLE[dimension - 2];
-    if let Some(available) = memory_available() {
-        if estimate > available {
+    let gib = 1024f64.powi(3);
+    let limit = match memory_gib {
+        Some(m) => Some((positive("limits.memory_gib", m)? * gib, "limits.memory_gib")),
+        None => memory_available().map(|m| (m, "available")),
+    };
+    if let Some((limit, what)) = limit {
+        if estimate > limit {
             return Err(CaseError::invalid(
                 "spacing",
                 spacing,
                 format!(
-                    "the geometry would hold up to {bound:.3e} particles, about {:.1} GiB, more than the {:.1} GiB available (check spacing, geometry.tank[].wall_layers and dummy_layers)",
-                    estimate / 1024f64.powi(3),
-                    available / 1024f64.powi(3)
+                    "the geometry would hold up to {bound:.3e} particles, about {:.1} GiB, more than the {:.1} GiB {what} (check spacing, geometry.tank[].wall_layers and dummy_layers, or raise limits.memory_gib)",
+                    estimate / gib,
+                    limit / gib
                 ),
             ));
         }
@@ -640,7 +646,7 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             "at least one fluid block is needed",
         ));
     }
-    check_size(dimension, spacing, &tanks, &fluid)?;
+    check_size(dimension, spacing, &tanks, &fluid, file.limits.memory_gib)?;
     let over_walls = if dimension == 2 {
         geometry::fluid_over_walls::<2>(spacing, &tanks, &fluid)
     } else {
