@@ -229,6 +229,13 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
                     "must exceed 1 (one spacing): nearer, the lattice has no neighbour and n⁰ = 0",
                 ));
             }
+            if value > MAX_RADIUS {
+                return Err(CaseError::invalid(
+                    key,
+                    value,
+                    format!("must be at most {MAX_RADIUS} spacings (a particle's neighbours grow as the radius to the power of the dimension: about 300 in 2D and 4000 in 3D at 10)"),
+                ));
+            }
             Ok(value)
         };
         s.radius_number_density =
@@ -603,6 +610,9 @@ fn check_size(
     Ok(())
 }
 
+/// The largest effective radius accepted \[l0\].
+pub const MAX_RADIUS: f64 = 10.0;
+
 /// Validates `file`; `name` is the case name, `folder` anchors relative paths.
 pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case, CaseError> {
     let dimension = file.dimension;
@@ -611,7 +621,17 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
     }
     let spacing = positive("spacing", file.spacing)?;
     let gravity = match file.physics.gravity {
-        Some(g) => vector("physics.gravity", g, dimension)?,
+        Some(g) => {
+            let g = vector("physics.gravity", g, dimension)?;
+            if !g.iter().map(|x| x * x).sum::<f64>().is_finite() {
+                return Err(CaseError::invalid(
+                    "physics.gravity",
+                    &g,
+                    "its magnitude overflows a float (|g|² is infinite)",
+                ));
+            }
+            g
+        }
         None => (0..dimension)
             .map(|d| if d == 1 { -9.8 } else { 0.0 })
             .collect(),

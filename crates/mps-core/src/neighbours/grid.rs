@@ -19,6 +19,8 @@ use crate::rows::counting_sort;
 
 /// Cells per search radius: cells of edge `radius/SPAN`, scanned `SPAN` cells either side.
 const SPAN: usize = 3;
+/// The most cells of a grid per particle (see `search_by`).
+const MAX_CELLS_PER_PARTICLE: usize = 64;
 
 /// Reusable buffers of the cell-linked-list search; [`CellGrid::search`] allocates only when the
 /// problem grows.
@@ -117,9 +119,23 @@ impl<const D: usize> CellGrid<D> {
             lo = Vector::zeros();
             hi = Vector::zeros();
         }
-        let edge = radius / SPAN as f64;
+        let mut edge = radius / SPAN as f64;
+        // Particles scattered far apart (a blown-up state, before the runaway guard stops the run)
+        // would need more cells than memory holds: coarser cells keep the count at most
+        // MAX_CELLS_PER_PARTICLE per particle; wider cells only add candidates, the pairs found
+        // are the same.
+        let cells = |edge: f64| -> f64 {
+            (0..D)
+                .map(|d| ((hi[d] - lo[d]) / edge).floor() + 1.0)
+                .product()
+        };
+        let limit = (MAX_CELLS_PER_PARTICLE * (n + 16)) as f64;
+        while !(cells(edge) <= limit) && edge.is_finite() {
+            edge *= 2.0;
+        }
         let mut dims = [1usize; D];
         for d in 0..D {
+            // A NaN (an infinite extent over infinite cells) casts to 0: one cell.
             dims[d] = ((hi[d] - lo[d]) / edge).floor() as usize + 1;
         }
         let cell_count: usize = dims.iter().product();

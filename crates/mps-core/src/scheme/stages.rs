@@ -12,10 +12,14 @@ use rayon::prelude::*;
 const SKIN_STEPS: f64 = 3.0;
 /// The part of each fluid particle's skin that does not depend on its speed, in l0.
 const SKIN_MARGIN: f64 = 0.3;
+/// The largest skin \[l0\]: a faster particle (a blown-up state, before the guard stops the run)
+/// gets this skin and forces a search at every step instead of making the cells infinite.
+const SKIN_CAP: f64 = 1.0e3;
 
 /// The skin of each particle in the neighbour list ([`super::VerletList`]): for fluid,
 /// `2 · SKIN_STEPS · (|u_i| + |g| Δt) Δt + SKIN_MARGIN · l0`, the list being rebuilt once a particle
-/// has moved more than half its own skin; 0 for walls and dummies, which never move. Each particle's
+/// has moved more than half its own skin (at most [`SKIN_CAP`] l0); 0 for walls and dummies,
+/// which never move. Each particle's
 /// own speed, not the fastest one's, keeps the list short where the flow is slow: fewer pairs and
 /// about half the searches of one skin of `2 v_max Δt + 0.1 l0` for all on the thesis case
 /// (measured when it was adopted; git log).
@@ -27,7 +31,8 @@ pub(super) fn skin<'a, const D: usize>(
     let gravity = p.gravity.norm() * dt;
     move |i| {
         if s.kind[i] == ParticleKind::Fluid {
-            2.0 * SKIN_STEPS * (s.velocity[i].norm() + gravity) * dt + SKIN_MARGIN * p.spacing
+            let skin = 2.0 * SKIN_STEPS * (s.velocity[i].norm() + gravity) * dt;
+            skin.min(SKIN_CAP * p.spacing) + SKIN_MARGIN * p.spacing
         } else {
             0.0
         }

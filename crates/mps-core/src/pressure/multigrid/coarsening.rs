@@ -126,6 +126,9 @@ pub(super) fn galerkin(
     });
 }
 
+/// The most boxes of [`aggregate`]'s counting sort per unknown.
+const MAX_BOXES_PER_UNKNOWN: usize = 64;
+
 /// Groups the unknowns of cell keys `cell` by key (aggregates numbered in ascending key order,
 /// members ascending) into `out`, writes each aggregate's key to `keys` and returns the number of
 /// aggregates. A counting sort over the boxes of the keys' bounding box (at most a few times the
@@ -153,20 +156,39 @@ pub(super) fn aggregate(
             hi[d] = hi[d].max(key[d]);
         }
     }
-    let extent: [usize; 3] = std::array::from_fn(|d| (hi[d] - lo[d]) as usize + 1);
-    // Row-major with the first axis most significant: ascending box is ascending key.
-    let linear = |key: &[i64; 3]| {
-        ((key[0] - lo[0]) as usize * extent[1] + (key[1] - lo[1]) as usize) * extent[2]
-            + (key[2] - lo[2]) as usize
-    };
-    let (box_of, box_start) = boxes;
-    box_of.clear();
-    box_of.extend(cell.iter().map(linear));
-    counting_sort(box_of, extent.iter().product(), box_start, &mut out.members);
-    // Every occupied box is an aggregate.
-    for first in box_start.windows(2).filter(|w| w[1] > w[0]).map(|w| w[0]) {
-        out.member_ptr.push(first);
-        keys.push(cell[out.members[first as usize] as usize]);
+    // The boxes of the bounding box, counted without overflow: keys far apart (a blown-up state,
+    // before the runaway guard stops the run) would need more boxes than memory holds, and are
+    // grouped by sorting instead (the same aggregates in the same order).
+    let boxes_needed: f64 = (0..3)
+        .map(|d| (i128::from(hi[d]) - i128::from(lo[d]) + 1) as f64)
+        .product();
+    if boxes_needed > (MAX_BOXES_PER_UNKNOWN * n) as f64 {
+        let members = &mut out.members;
+        members.clear();
+        members.extend(0..n as u32);
+        members.sort_by_key(|&i| cell[i as usize]);
+        for (k, &i) in members.iter().enumerate() {
+            if k == 0 || cell[members[k - 1] as usize] != cell[i as usize] {
+                out.member_ptr.push(k as u32);
+                keys.push(cell[i as usize]);
+            }
+        }
+    } else {
+        let extent: [usize; 3] = std::array::from_fn(|d| (hi[d] - lo[d]) as usize + 1);
+        // Row-major with the first axis most significant: ascending box is ascending key.
+        let linear = |key: &[i64; 3]| {
+            ((key[0] - lo[0]) as usize * extent[1] + (key[1] - lo[1]) as usize) * extent[2]
+                + (key[2] - lo[2]) as usize
+        };
+        let (box_of, box_start) = boxes;
+        box_of.clear();
+        box_of.extend(cell.iter().map(linear));
+        counting_sort(box_of, extent.iter().product(), box_start, &mut out.members);
+        // Every occupied box is an aggregate.
+        for first in box_start.windows(2).filter(|w| w[1] > w[0]).map(|w| w[0]) {
+            out.member_ptr.push(first);
+            keys.push(cell[out.members[first as usize] as usize]);
+        }
     }
     out.member_ptr.push(n as u32);
     out.aggregate.clear();

@@ -9,12 +9,21 @@ use faer::{MatRef, Par, Side};
 use crate::pressure::test_matrices::poisson;
 
 /// The counting sort groups by key exactly as sorting by (key, index) does: aggregates in
-/// ascending key order, members ascending, with negative keys and empty boxes in between.
+/// ascending key order, members ascending, with negative keys and empty boxes in between; keys
+/// too far apart for boxes (up to the whole `i64` range) are grouped the same way by sorting.
 #[test]
 fn aggregation_orders_aggregates_by_key_and_members_by_index() {
-    let cell: Vec<[i64; 3]> = (0..200i64)
-        .map(|i| [(i * 7) % 5 - 2, (i * 13) % 9 - 6, (i * 3) % 2])
-        .collect();
+    let near = |i: i64| [(i * 7) % 5 - 2, (i * 13) % 9 - 6, (i * 3) % 2];
+    aggregation_matches_sorting((0..200i64).map(near).collect());
+    let far = |i: i64| match i % 4 {
+        0 => [i64::MAX, 0, i % 3],
+        1 => [i64::MIN, i % 5, 0],
+        _ => near(i),
+    };
+    aggregation_matches_sorting((0..200i64).map(far).collect());
+}
+
+fn aggregation_matches_sorting(cell: Vec<[i64; 3]>) {
     let (mut level, mut boxes, mut keys) = (Aggregation::default(), Default::default(), Vec::new());
     assert_eq!(
         aggregate(&cell, &mut level, &mut boxes, &mut keys),
