@@ -507,7 +507,10 @@ fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
         mps_cli::check(&case, &items).map_err(|e| e.to_string())
     };
     let text = set(&["time.end=0.25", "scheme.preset=book"]).unwrap();
-    assert!(text.contains("end 0.25 s") && text.contains("preset Book"), "{text}");
+    assert!(
+        text.contains("end 0.25 s") && text.contains("preset Book"),
+        "{text}"
+    );
     let error = set(&["limits.memory_gib=0.0001"]).unwrap_err();
     assert!(
         error.contains("spacing") && error.contains("limits.memory_gib"),

@@ -35,32 +35,98 @@ impl Rng {
 }
 
 const EXTREMES: &[&str] = &[
-    "0", "-0.0", "1", "-1", "0.5", "2", "3", "1e-308", "5e-324", "1e-300", "1e-12", "1e155",
-    "1e200", "1e308", "-1e308", "inf", "-inf", "nan", "4294967296", "18446744073709551615",
-    "9223372036854775807", "-9223372036854775808", "100000", "0.0001", "\"x\"", "true", "[]",
-    "[1]", "[0, 0]", "[1e308, 1e308]", "[0, 0, 0]", "[-1, -1, -1]", "{}", "{ kind = \"fixed\" }",
-    "\"book\"", "\"legacy\"", "\"default\"", "\"higher_order\"", "\"closed\"",
+    "0",
+    "-0.0",
+    "1",
+    "-1",
+    "0.5",
+    "2",
+    "3",
+    "1e-308",
+    "5e-324",
+    "1e-300",
+    "1e-12",
+    "1e155",
+    "1e200",
+    "1e308",
+    "-1e308",
+    "inf",
+    "-inf",
+    "nan",
+    "4294967296",
+    "18446744073709551615",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "100000",
+    "0.0001",
+    "\"x\"",
+    "true",
+    "[]",
+    "[1]",
+    "[0, 0]",
+    "[1e308, 1e308]",
+    "[0, 0, 0]",
+    "[-1, -1, -1]",
+    "{}",
+    "{ kind = \"fixed\" }",
+    "\"book\"",
+    "\"legacy\"",
+    "\"default\"",
+    "\"higher_order\"",
+    "\"closed\"",
 ];
 
 /// Keys a generated case sets (besides the base case's).
 const KEYS: &[&str] = &[
-    "dimension", "spacing", "physics.density", "physics.kinematic_viscosity", "physics.gravity",
-    "scheme.preset", "scheme.compressibility", "scheme.surface_threshold", "scheme.relaxation",
-    "scheme.radius.number_density", "scheme.radius.gradient", "scheme.radius.laplacian",
-    "scheme.collision.distance", "scheme.collision.restitution", "scheme.weight",
-    "scheme.source", "scheme.laplacian", "scheme.pressure_gradient", "solver.kind",
-    "solver.preconditioner", "solver.tolerance", "solver.max_iterations", "time.end",
-    "time.step.dt", "time.step.kind", "time.step.courant", "time.step.max_dt",
-    "output.interval", "output.checkpoint.interval", "output.checkpoint.keep",
-    "guard.max_speed", "guard.max_ghost_fraction", "guard.max_density_ratio", "probes.interval",
-    "domain.min", "domain.max", "limits.memory_gib",
+    "dimension",
+    "spacing",
+    "physics.density",
+    "physics.kinematic_viscosity",
+    "physics.gravity",
+    "scheme.preset",
+    "scheme.compressibility",
+    "scheme.surface_threshold",
+    "scheme.relaxation",
+    "scheme.radius.number_density",
+    "scheme.radius.gradient",
+    "scheme.radius.laplacian",
+    "scheme.collision.distance",
+    "scheme.collision.restitution",
+    "scheme.weight",
+    "scheme.source",
+    "scheme.laplacian",
+    "scheme.pressure_gradient",
+    "solver.kind",
+    "solver.preconditioner",
+    "solver.tolerance",
+    "solver.max_iterations",
+    "time.end",
+    "time.step.dt",
+    "time.step.kind",
+    "time.step.courant",
+    "time.step.max_dt",
+    "output.interval",
+    "output.checkpoint.interval",
+    "output.checkpoint.keep",
+    "guard.max_speed",
+    "guard.max_ghost_fraction",
+    "guard.max_density_ratio",
+    "probes.interval",
+    "domain.min",
+    "domain.max",
+    "limits.memory_gib",
 ];
 
 fn base_texts() -> Vec<String> {
-    ["dam_break_2d_book.toml", "dam_break_3d.toml", "hydrostatic_2d.toml", "lobovsky_2d.toml"]
-        .iter()
-        .map(|n| std::fs::read_to_string(common::root().join("cases").join(n)).unwrap())
-        .collect()
+    [
+        "dam_break_2d_book.toml",
+        "dam_break_3d.toml",
+        "hydrostatic_2d.toml",
+        "lobovsky_2d.toml",
+    ]
+    .iter()
+    .map(|n| std::fs::read_to_string(common::root().join("cases").join(n)).unwrap())
+    .collect()
 }
 
 /// A small memory limit, so that an accepted input allocates little (the size check refuses the
@@ -99,24 +165,34 @@ fn mutate_text(rng: &mut Rng, text: &str) -> String {
     for _ in 0..1 + rng.below(3) {
         let len = text.len().max(1);
         let at = rng.below(len);
-        let at = (0..=at).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
+        let at = (0..=at)
+            .rev()
+            .find(|&i| text.is_char_boundary(i))
+            .unwrap_or(0);
         match rng.below(6) {
             0 => {
                 // Replace the number nearest `at` by an extreme.
                 let bytes = text.as_bytes();
                 let is_num = |b: u8| b.is_ascii_digit() || b == b'.' || b == b'e' || b == b'-';
                 if let Some(start) = (at..bytes.len()).find(|&i| bytes[i].is_ascii_digit()) {
-                    let end = (start..bytes.len()).find(|&i| !is_num(bytes[i])).unwrap_or(bytes.len());
+                    let end = (start..bytes.len())
+                        .find(|&i| !is_num(bytes[i]))
+                        .unwrap_or(bytes.len());
                     text.replace_range(start..end, rng.pick(EXTREMES));
                 }
             }
             1 => {
                 if at < text.len() {
-                    let next = (at + 1..=text.len()).find(|&i| text.is_char_boundary(i)).unwrap();
+                    let next = (at + 1..=text.len())
+                        .find(|&i| text.is_char_boundary(i))
+                        .unwrap();
                     text.replace_range(at..next, "");
                 }
             }
-            2 => text.insert_str(at, rng.pick(&["=", "[", "]", "\"", "\n", ",", "#", "{", ".", "é"])),
+            2 => text.insert_str(
+                at,
+                rng.pick(&["=", "[", "]", "\"", "\n", ",", "#", "{", ".", "é"]),
+            ),
             3 => {
                 let lines: Vec<&str> = text.lines().collect();
                 let k = rng.below(lines.len().max(1));
@@ -169,7 +245,10 @@ fn fuzz(seed: u64, count: usize, runs: usize) -> Counts {
             Err(_) => {
                 let path = std::env::temp_dir().join(format!("mps_fuzz_{seed}_{index}.toml"));
                 let _ = std::fs::write(&path, &text);
-                panic!("input {index} of seed {seed} panicked (saved to {}):\n{text}", path.display());
+                panic!(
+                    "input {index} of seed {seed} panicked (saved to {}):\n{text}",
+                    path.display()
+                );
             }
         }
         counts.inputs += 1;

@@ -23,7 +23,11 @@ fn state_bits<const D: usize>(sim: &Simulation<D>) -> (Vec<u64>, u64, String) {
         bits.push(s.number_density[i].to_bits());
         bits.push(u64::from(s.surface[i]) | ((s.kind[i].code() as u64) << 8));
     }
-    (bits, sim.time().to_bits(), format!("{:?}", sim.statistics()))
+    (
+        bits,
+        sim.time().to_bits(),
+        format!("{:?}", sim.statistics()),
+    )
 }
 
 /// Whether `before` steps, a checkpoint through its file bytes, a resume and `after` more steps
@@ -84,8 +88,57 @@ fn a_checkpoint_of_another_geometry_is_refused() {
     let saved = Checkpoint::of(&sim, &case, OutputState::default());
     let other = common::shipped_case("dam_break_2d.toml");
     let error = Simulation::<2>::resume(&other, &saved).unwrap_err();
-    assert!(error.to_string().contains("not those of the case"), "{error}");
+    assert!(
+        error.to_string().contains("not those of the case"),
+        "{error}"
+    );
     assert!(Simulation::<3>::resume(&other, &saved).is_err());
+}
+
+/// Positions and velocities set on a running simulation step on exactly as a simulation built
+/// from that state (through a checkpoint) does; fixed particles and wrong lengths are refused.
+#[test]
+fn a_set_state_steps_like_a_simulation_built_from_it() {
+    let case = common::shipped_case("dam_break_2d.toml");
+    let mut sim = Simulation::<2>::from_case(&case);
+    for _ in 0..10 {
+        sim.step().unwrap();
+    }
+    let kinds = sim.particles().kind.clone();
+    let fluid = |i: usize| kinds[i] == mps_core::ParticleKind::Fluid;
+    let positions: Vec<_> = (0..sim.particles().len())
+        .map(|i| {
+            let p = sim.particles().position[i];
+            if fluid(i) {
+                p + mps_core::Vector::<2>::new(1e-4 * (i % 7) as f64, -1e-4 * (i % 3) as f64)
+            } else {
+                p
+            }
+        })
+        .collect();
+    let velocities: Vec<_> = (0..sim.particles().len())
+        .map(|i| sim.particles().velocity[i] * if fluid(i) { 0.5 } else { 1.0 })
+        .collect();
+    sim.set_positions(&positions).unwrap();
+    sim.set_velocities(&velocities).unwrap();
+    let saved =
+        Checkpoint::from_bytes(&Checkpoint::of(&sim, &case, OutputState::default()).to_bytes())
+            .unwrap();
+    let mut built = Simulation::<2>::resume(&case, &saved).unwrap();
+    for _ in 0..20 {
+        sim.step().unwrap();
+        built.step().unwrap();
+    }
+    assert!(state_bits(&sim) == state_bits(&built));
+    let mut moved_wall = positions.clone();
+    let wall = (0..positions.len()).find(|&i| !fluid(i)).unwrap();
+    moved_wall[wall][0] += 0.01;
+    let error = sim.set_positions(&moved_wall).unwrap_err().to_string();
+    assert!(
+        error.contains(&format!("particle {wall}")) && error.contains("fixed"),
+        "{error}"
+    );
+    assert!(sim.set_velocities(&velocities[1..]).is_err());
 }
 
 fn scratch_dir(name: &str) -> PathBuf {
@@ -153,8 +206,12 @@ fn a_run_killed_at_random_moments_and_restarted_writes_the_files_of_an_uninterru
     assert!(mps(&case, &whole, &[]).status().unwrap().success());
     let wall = clock.elapsed().as_secs_f64();
     let expected = run_files(&whole);
-    assert!(expected.iter().any(|(n, _)| n == "thesis_checkpoint_0000000400.mpsck"));
-    assert!(expected.iter().any(|(n, _)| n == "thesis_checkpoint_0000000360.mpsck"));
+    assert!(expected
+        .iter()
+        .any(|(n, _)| n == "thesis_checkpoint_0000000400.mpsck"));
+    assert!(expected
+        .iter()
+        .any(|(n, _)| n == "thesis_checkpoint_0000000360.mpsck"));
     assert_eq!(checkpoints(&whole), 2, "keep = 2");
     let seed = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
@@ -195,8 +252,14 @@ fn a_restart_may_change_only_the_end_time_and_needs_a_checkpoint() {
     let case = thesis_with_checkpoints(&dir);
     let out = dir.join("out");
     let run = |case: &Path, extra: &[&str]| {
-        let output = mps(case, &out, extra).stderr(Stdio::piped()).output().unwrap();
-        (output.status.code(), String::from_utf8_lossy(&output.stderr).into_owned())
+        let output = mps(case, &out, extra)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        (
+            output.status.code(),
+            String::from_utf8_lossy(&output.stderr).into_owned(),
+        )
     };
     let (code, message) = run(&case, &["--restart"]);
     assert_eq!(code, Some(2), "{message}");
@@ -212,10 +275,16 @@ fn a_restart_may_change_only_the_end_time_and_needs_a_checkpoint() {
         path
     };
     assert_eq!(run(&short, &[]).0, Some(0));
-    let changed = same_name(text.replace("end = 2.0", "end = 0.05").replace("dt = 0.001", "dt = 0.0005"));
+    let changed = same_name(
+        text.replace("end = 2.0", "end = 0.05")
+            .replace("dt = 0.001", "dt = 0.0005"),
+    );
     let (code, message) = run(&changed, &["--restart"]);
     assert_eq!(code, Some(2), "{message}");
-    assert!(message.contains("time.step.dt") && message.contains("only time.end"), "{message}");
+    assert!(
+        message.contains("time.step.dt") && message.contains("only time.end"),
+        "{message}"
+    );
     let longer = same_name(text.replace("end = 2.0", "end = 0.1"));
     let (code, message) = run(&longer, &["--restart"]);
     assert_eq!(code, Some(0), "{message}");

@@ -130,7 +130,11 @@ impl Checkpoint {
                 self.dimension
             ));
         }
-        let vectors = |v: &[f64]| v.chunks_exact(D).map(Vector::<D>::from_column_slice).collect();
+        let vectors = |v: &[f64]| {
+            v.chunks_exact(D)
+                .map(Vector::<D>::from_column_slice)
+                .collect()
+        };
         let kind = self
             .kind
             .iter()
@@ -403,7 +407,10 @@ mod tests {
             sim.step().unwrap();
         }
         let output = OutputState {
-            frames: vec![(0.0, "a_000000.vtu".into()), (0.1 + 0.2, "a_000001.vtu".into())],
+            frames: vec![
+                (0.0, "a_000000.vtu".into()),
+                (0.1 + 0.2, "a_000001.vtu".into()),
+            ],
             last_frame_step: Some(3),
             probe_bytes: Some(1234),
         };
@@ -415,7 +422,9 @@ mod tests {
         assert!(read.particles::<3>().is_err());
         let mut damaged = bytes.clone();
         damaged[bytes.len() / 2] ^= 1;
-        assert!(Checkpoint::from_bytes(&damaged).unwrap_err().contains("checksum"));
+        assert!(Checkpoint::from_bytes(&damaged)
+            .unwrap_err()
+            .contains("checksum"));
         assert!(Checkpoint::from_bytes(&bytes[..bytes.len() - 1]).is_err());
         assert!(Checkpoint::from_bytes(b"short").is_err());
     }
@@ -430,10 +439,7 @@ mod tests {
             .unwrap();
         checkpoint.check_case(&longer).unwrap();
         let changed = case
-            .replace(&[(
-                "scheme.compressibility".into(),
-                toml::Value::Float(1e-7),
-            )])
+            .replace(&[("scheme.compressibility".into(), toml::Value::Float(1e-7))])
             .unwrap();
         match checkpoint.check_case(&changed).unwrap_err() {
             CaseError::Invalid { key, value, reason } => {

@@ -39,4 +39,4 @@ pub mod weight;
 
 pub use error::{CaseError, RunError};
 pub use particles::{ParticleKind, Particles, Vector};
-pub use simulation::{DynSimulation, Simulation};
+pub use simulation::{DynSimulation, Simulation, StateError};

@@ -123,3 +123,45 @@ pub fn mechanical_energy<const D: usize>(
             }
         })
 }
+
+/// The measures of one state of a dam-break-like case, taken against the first tank's lower
+/// `x` wall and floor (front and column height as in the module doc, radius 2.1 l0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlowMeasures {
+    /// Front position from the wall face \[m\] (NaN without a tank).
+    pub front: f64,
+    /// Column height at that wall \[m\] (NaN without a tank).
+    pub column_height: f64,
+    /// Kinetic energy of the fluid [J, per metre of depth in 2D].
+    pub kinetic_energy: f64,
+    /// Kinetic plus potential energy of the fluid [J, per metre of depth in 2D].
+    pub mechanical_energy: f64,
+    /// Largest fluid speed [m/s].
+    pub max_speed: f64,
+    /// `|n* − n⁰|/n⁰` over inner fluid of the last step.
+    pub density_error: DensityError,
+}
+
+impl FlowMeasures {
+    /// The measures of `sim`, a simulation of `case`.
+    pub fn of<const D: usize>(sim: &crate::Simulation<D>, case: &crate::case::Case) -> Self {
+        let (s, p) = (sim.particles(), sim.parameters());
+        let l0 = p.spacing;
+        let rows = case.tanks.first().map(|t| t.inner_wall_rows(l0));
+        let (front, column_height) = match rows {
+            Some(rows) => (
+                front_position(s, 2.1 * l0, rows[0].0),
+                column_height(s, 2.1 * l0, l0, rows[0].0, rows[1].0),
+            ),
+            None => (f64::NAN, f64::NAN),
+        };
+        FlowMeasures {
+            front,
+            column_height,
+            kinetic_energy: kinetic_energy(s, p.density, l0),
+            mechanical_energy: mechanical_energy(s, p.density, l0, &p.gravity),
+            max_speed: max_fluid_speed(s),
+            density_error: density_error(s, p.reference.n0_density),
+        }
+    }
+}

@@ -8,11 +8,11 @@ use crate::error::RunError;
 use crate::measures;
 use crate::operators::Kernel;
 use crate::particles::{ParticleKind, Particles, Vector};
-use std::path::PathBuf;
 use crate::run::RunawayGuard;
 use crate::scheme::{self, SchemeParameters, StageProfile, StepError, StepReport, Workspace};
 use crate::time::TimeStepping;
 use crate::weight::ReferenceValues;
+use std::path::PathBuf;
 
 /// Running totals over the steps taken.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,6 +36,39 @@ impl RunStatistics {
             self.total_iterations as f64 / self.steps as f64
         }
     }
+}
+
+/// A state [`Simulation::set_positions`] or [`Simulation::set_velocities`] refuses.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum StateError {
+    /// Not one value per particle.
+    #[error("{got} {quantity} given for {expected} particles")]
+    Length {
+        /// `positions` or `velocities`.
+        quantity: &'static str,
+        /// Particles.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// A non-finite component.
+    #[error("particle {particle}: non-finite {quantity}")]
+    NonFinite {
+        /// Particle index.
+        particle: usize,
+        /// `position` or `velocity`.
+        quantity: &'static str,
+    },
+    /// A wall or dummy particle changed: they are fixed, part of the geometry.
+    #[error("particle {particle} is a {kind:?} particle, fixed by the geometry: its {quantity} cannot change")]
+    Fixed {
+        /// Particle index.
+        particle: usize,
+        /// Its kind.
+        kind: ParticleKind,
+        /// `position` or `velocity`.
+        quantity: &'static str,
+    },
 }
 
 /// A simulation in `D` dimensions: the state, the constants of the step and the buffers it reuses.
@@ -149,6 +182,57 @@ impl<const D: usize> Simulation<D> {
         sim.time = checkpoint.time;
         sim.statistics = checkpoint.statistics;
         Ok(sim)
+    }
+
+    /// Sets every particle's position \[m\] (fluid and ghosts; wall and dummy particles must keep
+    /// theirs). The neighbour list is dropped, so the next step is exactly that of a simulation
+    /// built from this state.
+    pub fn set_positions(&mut self, positions: &[Vector<D>]) -> Result<(), StateError> {
+        self.check_state(positions, "position", |s| &s.position)?;
+        self.particles.position.copy_from_slice(positions);
+        self.workspace.neighbours = Default::default();
+        Ok(())
+    }
+
+    /// Sets every particle's velocity \[m/s\] (wall and dummy particles must keep theirs, 0).
+    pub fn set_velocities(&mut self, velocities: &[Vector<D>]) -> Result<(), StateError> {
+        self.check_state(velocities, "velocity", |s| &s.velocity)?;
+        self.particles.velocity.copy_from_slice(velocities);
+        self.workspace.neighbours = Default::default();
+        Ok(())
+    }
+
+    fn check_state(
+        &self,
+        values: &[Vector<D>],
+        quantity: &'static str,
+        current: impl Fn(&Particles<D>) -> &Vec<Vector<D>>,
+    ) -> Result<(), StateError> {
+        let s = &self.particles;
+        if values.len() != s.len() {
+            return Err(StateError::Length {
+                quantity: if quantity == "position" {
+                    "positions"
+                } else {
+                    "velocities"
+                },
+                expected: s.len(),
+                got: values.len(),
+            });
+        }
+        if let Some(particle) = values.iter().position(|v| !v.iter().all(|x| x.is_finite())) {
+            return Err(StateError::NonFinite { particle, quantity });
+        }
+        let fixed = |k: ParticleKind| matches!(k, ParticleKind::Wall | ParticleKind::DummyWall);
+        let old = current(s);
+        match (0..s.len()).find(|&i| fixed(s.kind[i]) && values[i] != old[i]) {
+            Some(particle) => Err(StateError::Fixed {
+                particle,
+                kind: s.kind[particle],
+                quantity,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Particle state.

@@ -15,7 +15,7 @@ pub(crate) struct PyCase {
 }
 
 /// A Python value as TOML (bool, int, float, str, and lists and dicts of them).
-fn to_toml(value: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+pub(crate) fn to_toml(value: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     if value.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(value.extract()?));
     }

@@ -3,6 +3,8 @@
 
 mod case;
 mod errors;
+mod operators;
+mod output;
 mod simulation;
 
 use pyo3::prelude::*;
@@ -14,5 +16,8 @@ fn _mps(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<case::PyCase>()?;
     m.add_class::<simulation::PySimulation>()?;
+    m.add_class::<operators::PyOperators>()?;
+    m.add_function(wrap_pyfunction!(output::read_pvd, m)?)?;
+    m.add_function(wrap_pyfunction!(output::read_frame, m)?)?;
     Ok(())
 }

@@ -2,13 +2,15 @@
 
 use crate::case::PyCase;
 use crate::errors::run_error;
+use crate::operators::{array_of, vectors_of};
 use mps_core::case::Case;
 use mps_core::checkpoint::{Checkpoint, OutputState};
 use mps_core::io::{CaseOutput, RunRecord};
+use mps_core::measures::FlowMeasures;
 use mps_core::run::{Observer, RunControl, StopReason};
 use mps_core::scheme::StepReport;
 use mps_core::{with_simulation, DynSimulation, RunError, Simulation};
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -304,13 +306,49 @@ impl PySimulation {
     /// Positions [m], float64 (N, D), a copy.
     #[getter]
     fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        with_simulation!(&self.inner, s => vectors(py, &s.particles().position))
+        with_simulation!(&self.inner, s => array_of(py, &s.particles().position))
+    }
+
+    /// Sets the positions from float64 (N, D) (walls and dummies must keep theirs); the next step
+    /// is that of a simulation built from this state.
+    #[setter]
+    fn set_positions(&mut self, positions: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+        with_simulation!(&mut self.inner, s => {
+            let v = vectors_of(&positions, Some(s.particles().len()), "positions")?;
+            s.set_positions(&v).map_err(|e| PyValueError::new_err(e.to_string()))
+        })
+    }
+
+    /// Sets the velocities from float64 (N, D) (walls and dummies must keep theirs, 0).
+    #[setter]
+    fn set_velocities(&mut self, velocities: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+        with_simulation!(&mut self.inner, s => {
+            let v = vectors_of(&velocities, Some(s.particles().len()), "velocities")?;
+            s.set_velocities(&v).map_err(|e| PyValueError::new_err(e.to_string()))
+        })
+    }
+
+    /// The core's flow measures of the current state (`mps_core::measures::FlowMeasures`):
+    /// `front` and `column_height` [m] at the first tank's lower-x wall, `kinetic_energy` and
+    /// `mechanical_energy` [J, per metre of depth in 2D], `max_speed` [m/s], and
+    /// `density_error_mean` / `density_error_max` (|n* − n⁰|/n⁰ over inner fluid).
+    fn measures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = with_simulation!(&self.inner, s => FlowMeasures::of(s, &self.case));
+        let d = PyDict::new(py);
+        d.set_item("front", m.front)?;
+        d.set_item("column_height", m.column_height)?;
+        d.set_item("kinetic_energy", m.kinetic_energy)?;
+        d.set_item("mechanical_energy", m.mechanical_energy)?;
+        d.set_item("max_speed", m.max_speed)?;
+        d.set_item("density_error_mean", m.density_error.mean)?;
+        d.set_item("density_error_max", m.density_error.max)?;
+        Ok(d)
     }
 
     /// Velocities [m/s], float64 (N, D), a copy.
     #[getter]
     fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        with_simulation!(&self.inner, s => vectors(py, &s.particles().velocity))
+        with_simulation!(&self.inner, s => array_of(py, &s.particles().velocity))
     }
 
     /// Pressure [Pa], float64 (N,), a copy.
@@ -359,13 +397,4 @@ impl PySimulation {
 /// The core's pool of `threads` threads (None: one per core); its refusals as `ValueError`.
 fn thread_pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
     mps_core::run::thread_pool(threads).map_err(|e| PyValueError::new_err(e.to_string()))
-}
-
-/// `(N, D)` float64 array of vectors.
-fn vectors<'py, const D: usize>(
-    py: Python<'py>,
-    v: &[mps_core::Vector<D>],
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let flat: Vec<f64> = v.iter().flat_map(|x| x.iter().copied()).collect();
-    PyArray1::from_vec(py, flat).reshape([v.len(), D])
 }

@@ -9,7 +9,7 @@ mod resolve;
 
 pub use file::{CaseFile, Field, Preset};
 pub use geometry::{FluidBlock, Tank};
-pub use resolve::{SchemeOptions, BYTES_PER_PARTICLE};
+pub use resolve::{SchemeOptions, BYTES_PER_PARTICLE, MAX_RADIUS};
 
 use crate::error::CaseError;
 use crate::pressure::Solver;

@@ -86,8 +86,8 @@ impl CaseOutput {
             let file = entry.file_name().to_string_lossy().into_owned();
             let ours = file.starts_with(&format!("{}_", case.name))
                 || file.starts_with(&format!("{}.", case.name));
-            let stale = ours
-                && (file.ends_with(".tmp") || file == format!("{}_summary.json", case.name));
+            let stale =
+                ours && (file.ends_with(".tmp") || file == format!("{}_summary.json", case.name));
             if stale {
                 let path = entry.path();
                 std::fs::remove_file(&path).map_err(|cause| RunError::Output { path, cause })?;
@@ -117,11 +117,7 @@ impl CaseOutput {
             }
         };
         let output = CaseOutput {
-            frames: FrameOutput::resume(
-                writer,
-                case.output_interval,
-                saved.output.last_frame_step,
-            ),
+            frames: FrameOutput::resume(writer, case.output_interval, saved.output.last_frame_step),
             probes,
             folder: claimed,
             case: case.clone(),
@@ -162,10 +158,11 @@ impl CaseOutput {
         let path = checkpoint::path(&folder, &self.case.name, step);
         Checkpoint::of(sim, &self.case, self.state()).write(&path)?;
         self.last_checkpoint = Some(step);
-        let found = checkpoint::list(&folder, &self.case.name).map_err(|cause| RunError::Output {
-            path: folder.clone(),
-            cause,
-        })?;
+        let found =
+            checkpoint::list(&folder, &self.case.name).map_err(|cause| RunError::Output {
+                path: folder.clone(),
+                cause,
+            })?;
         let surplus = found.len().saturating_sub(self.case.checkpoint_keep);
         for (_, old) in found.into_iter().take(surplus) {
             std::fs::remove_file(&old).map_err(|cause| RunError::Output { path: old, cause })?;

@@ -1,15 +1,18 @@
 //! ParaView output: one VTU file per frame and a `.pvd` series rewritten after every frame;
-//! [`FrameOutput`] is the frame rule of a run.
+//! [`FrameOutput`] is the frame rule of a run, [`CaseOutput`] everything a run writes, and
+//! [`read_series`] / [`read_vtu`] read the files back.
 
 mod case_output;
 mod folder;
 mod pvd;
+mod read;
 mod summary;
 mod vtu;
 
 pub use case_output::CaseOutput;
 pub use folder::{Claim, OutputFolder, MANIFEST};
 pub use pvd::Series;
+pub use read::{read_series, read_vtu, FrameArray, ReadError};
 pub use summary::RunRecord;
 pub use vtu::write_vtu;
 

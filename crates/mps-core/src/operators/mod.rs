@@ -17,11 +17,13 @@
 //! the Laplacian of `|x|²` is `2d` and of a constant 0, interior number density equals `n⁰`.
 
 mod kernels;
+mod points;
 
 pub use kernels::{
     divergence, gradient, gradient_with_base, laplacian, laplacian_scalar, number_density,
     number_density_rate, Kernel,
 };
+pub use points::{PointSet, PointSetError};
 
 #[cfg(test)]
 pub(crate) mod tests;

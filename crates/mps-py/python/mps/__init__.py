@@ -6,15 +6,31 @@ A thin layer over the Rust core (`mps-core`): every formula, default and check l
 >>> case = mps.Case.from_toml("cases/dam_break_2d_book.toml")
 >>> sim = mps.Simulation(case, threads=1)
 >>> sim.run(steps=20)
+
+`mps.read_output(folder)` reads a run's frames, `mps.Operators` applies the MPS operators to any
+point set, and `mps.plot` (matplotlib, `pip install mps-py[plot]`) draws snapshots.
 """
 
 from ._mps import (
     Case,
     CaseError,
     MpsError,
+    Operators,
     RunError,
     Simulation,
     __version__,
 )
+from .output import Frame, Output, read_output
 
-__all__ = ["Case", "CaseError", "MpsError", "RunError", "Simulation", "__version__"]
+__all__ = [
+    "Case",
+    "CaseError",
+    "Frame",
+    "MpsError",
+    "Operators",
+    "Output",
+    "RunError",
+    "Simulation",
+    "__version__",
+    "read_output",
+]

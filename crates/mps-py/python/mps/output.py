@@ -1,0 +1,100 @@
+"""Reading a run's output folder into numpy: the `.pvd` series and its `.vtu` frames, read by the
+Rust core (`mps_core::io::read_vtu`), so the arrays are bitwise the values the run wrote."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+from typing import Dict, Iterator, List, Optional, Sequence, Tuple, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+from ._mps import read_frame, read_pvd
+
+__all__ = ["Frame", "Output", "read_output"]
+
+#: Fields whose Float64 values are integer codes or flags, with the dtype a frame gives them.
+_TYPED = {"kind": np.int8, "id": np.uint32, "surface": np.bool_}
+
+
+class Frame:
+    """One frame: its `time` [s], its file, and its arrays by name (`frame["pressure"]`).
+
+    `position` and `velocity` are float64 (N, D): the 3 components written, cut to 2 for a 2D run
+    (all z = 0); `kind` is int8 (0 fluid, 2 wall, 3 dummy, −1 ghost), `id` uint32, `surface` bool,
+    other fields float64 (N,)."""
+
+    def __init__(self, time: float, path: pathlib.Path, dimension: Optional[int] = None) -> None:
+        self.time = time
+        self.path = path
+        arrays: Dict[str, npt.NDArray] = dict(read_frame(path))
+        positions = arrays["position"]
+        self.dimension = dimension or (2 if not np.any(positions[:, 2]) else 3)
+        for name, values in arrays.items():
+            if values.ndim == 2:
+                arrays[name] = np.ascontiguousarray(values[:, : self.dimension])
+            elif name in _TYPED:
+                arrays[name] = values.astype(_TYPED[name])
+        self.arrays = arrays
+
+    def __getitem__(self, name: str) -> npt.NDArray:
+        return self.arrays[name]
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.arrays
+
+    @property
+    def positions(self) -> npt.NDArray[np.float64]:
+        return self.arrays["position"]
+
+    def __repr__(self) -> str:
+        return f"Frame(time={self.time}, path={str(self.path)!r}, arrays={sorted(self.arrays)})"
+
+
+class Output(Sequence[Frame]):
+    """The frames of a run's `.pvd` series, read when indexed."""
+
+    def __init__(self, series: pathlib.Path) -> None:
+        self.series = series
+        self.frames: List[Tuple[float, pathlib.Path]] = [(t, pathlib.Path(p)) for t, p in read_pvd(series)]
+        self._dimension: Optional[int] = None
+
+    @property
+    def times(self) -> npt.NDArray[np.float64]:
+        return np.array([t for t, _ in self.frames])
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+    @overload
+    def __getitem__(self, index: int) -> Frame: ...
+    @overload
+    def __getitem__(self, index: slice) -> List[Frame]: ...
+    def __getitem__(self, index: Union[int, slice]) -> Union[Frame, List[Frame]]:
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        time, path = self.frames[index]
+        frame = Frame(time, path, self._dimension)
+        self._dimension = frame.dimension
+        return frame
+
+    def __iter__(self) -> Iterator[Frame]:
+        return (self[i] for i in range(len(self)))
+
+    def at(self, time: float) -> Frame:
+        """The first frame at or after `time` [s] (the last one if none)."""
+        later = [i for i, (t, _) in enumerate(self.frames) if t >= time - 1e-12]
+        return self[later[0] if later else len(self) - 1]
+
+
+def read_output(folder: Union[str, os.PathLike[str]], name: Optional[str] = None) -> Output:
+    """The run in `folder`: its `<name>.pvd` series (`name` may be left out when the folder holds
+    one series)."""
+    folder = pathlib.Path(folder)
+    if name is None:
+        series = sorted(folder.glob("*.pvd"))
+        if len(series) != 1:
+            raise FileNotFoundError(f"{folder}: expected one .pvd series, found {[s.name for s in series]}; pass name=")
+        return Output(series[0])
+    return Output(folder / f"{name}.pvd")

@@ -1,0 +1,160 @@
+"""Analysis from Python: reading output folders, the operators on point sets, state setters, flow
+measures and pictures."""
+
+import json
+import pathlib
+
+import numpy as np
+import pytest
+
+import mps
+from conftest import case_path
+from test_mps import read_vtu
+
+
+def lattice(dimension: int, k: int = 11, spacing: float = 0.01) -> np.ndarray:
+    axes = np.meshgrid(*[np.arange(k, dtype=np.float64)] * dimension, indexing="ij")
+    return np.column_stack([a.ravel() for a in axes]) * spacing
+
+
+def test_reading_a_cli_output_folder_gives_the_arrays_the_cli_wrote(tmp_path, run_cli):
+    done = run_cli(str(case_path("dam_break_2d.toml")), "--max-steps", "50", "--threads", "1", "--output", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    out = mps.read_output(tmp_path)
+    assert len(out) == 4 and np.array_equal(out.times, [0.0, 0.02, 0.04, 0.05])
+    for frame in out:
+        written = read_vtu(frame.path)  # an independent reader of the same file (ElementTree)
+        assert frame.dimension == 2
+        assert np.array_equal(frame.positions, written["position"][:, :2])
+        assert np.array_equal(frame["velocity"], written["velocity"][:, :2])
+        for name in ("pressure", "number_density"):
+            assert np.array_equal(frame[name], written[name]), name
+        assert frame["kind"].dtype == np.int8 and np.array_equal(frame["kind"], written["kind"])
+        assert frame["id"].dtype == np.uint32 and frame["surface"].dtype == np.bool_
+    assert out.at(0.03).time == 0.04
+    with pytest.raises(OSError):
+        mps.read_output(tmp_path, name="missing")
+    with pytest.raises(FileNotFoundError):
+        mps.read_output(tmp_path / "nowhere")
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_operators_are_exact_on_a_lattice(dimension):
+    k = 11 if dimension == 2 else 9
+    points = lattice(dimension, k)
+    centre = int(np.argmin(np.linalg.norm(points - points.mean(axis=0), axis=1)))
+    ops = mps.Operators(points, 0.01, radius=3.1)
+    assert len(ops) == len(points)
+    assert ops.number_density()[centre] == pytest.approx(ops.n0, rel=1e-13)
+    slope = np.arange(1.0, dimension + 1.0)
+    assert np.allclose(ops.gradient(points @ slope)[centre], slope, rtol=0, atol=1e-10)
+    assert ops.laplacian((points**2).sum(axis=1))[centre] == pytest.approx(2 * dimension, rel=1e-12)
+    assert ops.divergence(points)[centre] == pytest.approx(dimension, rel=1e-12)
+    assert ops.laplacian(np.ones(len(points)))[centre] == 0.0
+
+
+def test_operators_agree_with_their_formulas_on_random_points():
+    rng = np.random.default_rng(7)
+    points = rng.uniform(0.0, 0.1, size=(300, 2))
+    l0, re = 0.01, 2.1 * 0.01
+    ops = mps.Operators(points, l0, radius=2.1)
+    d = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
+    np.fill_diagonal(d, np.inf)
+    inside = d < re
+    w = np.where(inside, re / np.where(inside, d, 1.0) - 1.0, 0.0)
+    assert np.allclose(ops.number_density(), w.sum(axis=1), rtol=1e-12, atol=0)
+    for i in (0, 17, 299):
+        assert list(ops.neighbours(i)) == list(np.flatnonzero(inside[i]))
+    field = np.sin(30 * points[:, 0]) + points[:, 1]
+    r = points[None, :, :] - points[:, None, :]
+    d2 = np.where(inside, d, 1.0) ** 2
+    gradient = 2 / ops.n0 * ((field[None, :] - field[:, None]) / d2 * w)[:, :, None] * r
+    assert np.allclose(ops.gradient(field), gradient.sum(axis=1), rtol=1e-10, atol=1e-9)
+    laplacian = 2 * 2 / (ops.lam * ops.n0) * ((field[None, :] - field[:, None]) * w).sum(axis=1)
+    assert np.allclose(ops.laplacian(field), laplacian, rtol=1e-10, atol=1e-6)
+    bounded = mps.Operators(points, l0, weight={"kind": "bounded", "min_distance": 0.5})
+    assert np.all(bounded.number_density() <= ops.number_density())
+    with pytest.raises(ValueError):
+        mps.Operators(points, l0, radius=1.0)
+    with pytest.raises(ValueError):
+        mps.Operators(points, l0, weight="triangular")
+    with pytest.raises(ValueError):
+        ops.gradient(np.ones(3))
+    with pytest.raises(ValueError):
+        ops.divergence(np.ones((300, 3)))
+    with pytest.raises(ValueError):
+        mps.Operators(np.ones((4, 4)), l0)
+
+
+def test_setting_positions_then_stepping_equals_building_from_them(tmp_path):
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
+    sim = mps.Simulation(case, threads=1)
+    sim.run(steps=10)
+    positions, velocities, kind = sim.positions, sim.velocities, sim.kind
+    fluid = kind == 0
+    positions[fluid] += 1e-4 * np.sin(np.arange(fluid.sum()))[:, None]
+    velocities[fluid] *= 0.5
+    sim.positions = positions
+    sim.velocities = velocities
+    assert np.array_equal(sim.positions, positions)
+    sim.save_checkpoint(tmp_path / "set.mpsck")
+    built = mps.Simulation.load_checkpoint(case, tmp_path / "set.mpsck", threads=2)
+    sim.run(steps=20)
+    built.run(steps=20)
+    assert np.array_equal(sim.positions, built.positions) and np.array_equal(sim.pressure, built.pressure)
+    with pytest.raises(ValueError, match=r"expected shape \(2162, 2\)"):
+        sim.positions = positions[:10]
+    with pytest.raises(TypeError):
+        sim.velocities = velocities.astype(np.float32)
+    moved = sim.positions
+    moved[~fluid] += 0.01
+    with pytest.raises(ValueError, match="fixed"):
+        sim.positions = moved
+
+
+def test_measures_are_the_cores():
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
+    sim = mps.Simulation(case, threads=1)
+    start = sim.measures()
+    # The column 0.25 m wide and 0.5 m high, measured from the wall face and floor to its edges.
+    assert start["front"] == pytest.approx(0.25, abs=1e-12)
+    assert start["column_height"] == pytest.approx(0.5, abs=1e-12)
+    assert start["kinetic_energy"] == 0.0 and start["max_speed"] == 0.0
+    sim.run(until=0.2)
+    later = sim.measures()
+    assert later["front"] > start["front"] and later["column_height"] < start["column_height"]
+    assert later["mechanical_energy"] < start["mechanical_energy"]
+    assert 0 < later["density_error_mean"] <= later["density_error_max"]
+
+
+def test_snapshots_and_animations_are_pictures_of_the_flow(tmp_path):
+    plot = pytest.importorskip("mps.plot")
+    from PIL import Image
+
+    case = mps.Case.from_toml(case_path("hydrostatic_2d.toml")).replace({"output.folder": str(tmp_path / "run"), "time.end": 0.05})
+    sim = mps.Simulation(case, threads=1)
+    sim.run(output=True)
+    fig = plot.snapshot(sim, tmp_path / "p.png", size=(6.0, 4.0), dpi=50)
+    assert len(fig.axes) == 2  # the plot and its colour bar
+    assert fig.axes[1].get_ylabel() == "pressure [Pa]" and "t = 0.050 s" in fig.axes[0].get_title()
+    image = np.asarray(Image.open(tmp_path / "p.png").convert("RGB"), dtype=np.float64)
+    assert image.shape == (200, 300, 3)
+    assert image.std() > 10.0  # not blank
+    # A deep (high-pressure) and a shallow (low-pressure) fluid particle are drawn differently.
+    ax = fig.axes[0]
+    positions, pressure = sim.positions, sim.pressure
+    fluid = np.flatnonzero(sim.kind == 0)
+    deep, shallow = fluid[np.argmax(pressure[fluid])], fluid[np.argmin(pressure[fluid])]
+    height = image.shape[0]
+    def colour(i):
+        x, y = ax.transData.transform(positions[i])
+        return image[height - int(round(y)) - 1, int(round(x))]
+    assert np.abs(colour(deep) - colour(shallow)).sum() > 100, (colour(deep), colour(shallow))
+    frames = mps.read_output(tmp_path / "run")
+    speed = plot.snapshot(frames[-1], color="speed")
+    assert speed.axes[1].get_ylabel() == "speed [m/s]"
+    plot.animate(frames, tmp_path / "run.gif", dpi=40)
+    gif = Image.open(tmp_path / "run.gif")
+    assert gif.n_frames == len(frames)
+    with pytest.raises(ValueError):
+        plot.snapshot(sim, color="vorticity")
