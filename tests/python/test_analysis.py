@@ -1,8 +1,9 @@
 """Analysis from Python: reading output folders, the operators on point sets, state setters, flow
 measures and pictures."""
 
-import json
 import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -158,3 +159,15 @@ def test_snapshots_and_animations_are_pictures_of_the_flow(tmp_path):
     assert gif.n_frames == len(frames)
     with pytest.raises(ValueError):
         plot.snapshot(sim, color="vorticity")
+
+
+def test_the_examples_run(tmp_path):
+    pytest.importorskip("matplotlib")
+    examples = pathlib.Path(__file__).resolve().parents[2] / "examples"
+    done = subprocess.run([sys.executable, str(examples / "dam_break.py"), str(tmp_path)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    for name in ("snapshot_0.4s.png", "snapshot_0.8s.png", "front.png"):
+        assert (tmp_path / name).stat().st_size > 10_000, name
+    done = subprocess.run([sys.executable, str(examples / "parameter_study.py")], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count("\n| ") == 4, done.stdout  # a table row per variant

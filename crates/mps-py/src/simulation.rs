@@ -15,6 +15,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError, SyncSender};
 use std::sync::Mutex;
 use std::time::Duration;
 
@@ -27,31 +28,24 @@ pub(crate) struct PySimulation {
     last: Option<StepReport>,
 }
 
-/// Calls the Python callback every `every` steps (from the run's thread, taking the GIL); a raised
-/// exception is kept and stops the run after that step.
-struct Callback<'a> {
-    callback: Option<&'a Py<PyAny>>,
-    every: u64,
-    stop: &'a AtomicBool,
-    error: &'a Mutex<Option<PyErr>>,
+/// Asks the Python thread to call the callback every `every` steps, and waits for it: the
+/// callback runs on the thread that called `run` (where Python objects belong), between two steps.
+struct Callback {
+    every: Option<u64>,
+    requests: SyncSender<(u64, f64)>,
+    replies: Receiver<()>,
     last: Option<StepReport>,
 }
 
-impl<const D: usize> Observer<D> for Callback<'_> {
+impl<const D: usize> Observer<D> for Callback {
     fn after_step(&mut self, sim: &Simulation<D>, report: &StepReport) -> Result<(), RunError> {
         self.last = Some(*report);
-        if let Some(callback) = self.callback {
-            if sim.step_count() % self.every == 0 {
-                let result = Python::attach(|py| {
-                    callback
-                        .call1(py, (sim.step_count(), sim.time()))
-                        .map(|_| ())
-                });
-                if let Err(e) = result {
-                    *self.error.lock().expect("callback error slot") = Some(e);
-                    self.stop.store(true, Ordering::Relaxed);
-                }
-            }
+        if self.every.is_some_and(|every| sim.step_count() % every == 0)
+            && self.requests.send((sim.step_count(), sim.time())).is_ok()
+        {
+            // The Python thread replies once the callback has returned (or raised, which sets
+            // the stop flag before the reply).
+            let _ = self.replies.recv();
         }
         Ok(())
     }
@@ -136,7 +130,9 @@ impl PySimulation {
     }
 
     /// Runs to the case's end time, or to `until` [s], or for `steps` more steps, with the runaway
-    /// guard (unless `keep_going`), calling `callback(step, time)` every `every` steps and writing
+    /// guard (unless `keep_going`), calling `callback(step, time)` every `every` steps (on this
+    /// thread, between two steps; the simulation is busy meanwhile, so reading its state there
+    /// raises `RuntimeError`: run in chunks, `run(steps=k)`, to measure as it goes) and writing
     /// the case's output files when `output` is true (into a folder holding no other run's files,
     /// unless `overwrite`: then those are removed first; with `restart` the run in that folder
     /// continues from its newest checkpoint, replacing this simulation's state, and what it wrote
@@ -186,12 +182,13 @@ impl PySimulation {
         };
         let step = self.time_and_step().1;
         let stop = AtomicBool::new(false);
-        let error = Mutex::new(None);
+        let error: Mutex<Option<PyErr>> = Mutex::new(None);
+        let (requests, calls) = sync_channel::<(u64, f64)>(0);
+        let (reply, replies) = sync_channel::<()>(0);
         let mut observer = Callback {
-            callback: callback.as_ref(),
-            every,
-            stop: &stop,
-            error: &error,
+            every: callback.as_ref().map(|_| every),
+            requests,
+            replies,
             last: None,
         };
         let control = RunControl {
@@ -203,9 +200,15 @@ impl PySimulation {
         let (inner, pool) = (&mut self.inner, &self.pool);
         let done = AtomicBool::new(false);
         let clock = std::time::Instant::now();
-        // The run goes on a thread of its own while this one, holding no GIL, looks for signals
-        // (Python runs its signal handlers on the main thread only).
+        let keep = |e: PyErr| {
+            error.lock().expect("error slot").get_or_insert(e);
+            stop.store(true, Ordering::Relaxed);
+        };
+        // The run goes on a thread of its own while this one, holding no GIL but between callback
+        // calls, looks for signals (Python runs its signal handlers on the main thread only) and
+        // calls the callback when the run asks.
         let outcome: Result<StopReason, RunError> = py.detach(|| {
+            let calls = calls; // moved in: a receiver is used by one thread only
             std::thread::scope(|scope| {
                 let worker = scope.spawn(|| {
                     let outcome = pool.install(|| {
@@ -222,10 +225,22 @@ impl PySimulation {
                     outcome
                 });
                 while !done.load(Ordering::Acquire) {
-                    std::thread::sleep(Duration::from_millis(20));
+                    match calls.recv_timeout(Duration::from_millis(20)) {
+                        Ok((step, time)) => {
+                            let called = Python::attach(|py| match &callback {
+                                Some(f) => f.call1(py, (step, time)).map(|_| ()),
+                                None => Ok(()),
+                            });
+                            if let Err(e) = called {
+                                keep(e);
+                            }
+                            let _ = reply.send(());
+                        }
+                        Err(RecvTimeoutError::Timeout) => {}
+                        Err(RecvTimeoutError::Disconnected) => break,
+                    }
                     if let Err(e) = Python::attach(|py| py.check_signals()) {
-                        error.lock().expect("signal slot").get_or_insert(e);
-                        stop.store(true, Ordering::Relaxed);
+                        keep(e);
                     }
                 }
                 worker.join().expect("the run thread panicked")
