@@ -193,77 +193,33 @@ fn error_of(text: &str) -> String {
     message
 }
 
+/// The refused cases of `tests/data/bad_cases/` (shared with the Python tests): each file's
+/// `# expect:` lines are what the message must contain (key, value, reason), and `mps check`
+/// exits with 2.
 #[test]
 fn bad_case_files_are_rejected_naming_key_value_and_reason() {
     assert!(Case::from_toml(GOOD, "good", Path::new(".")).is_ok());
-    let variational = format!("{GOOD}[scheme]\npressure_gradient = \"variational\"\n");
-    assert_eq!(
-        Case::from_toml(&variational, "good", Path::new("."))
-            .unwrap()
-            .scheme
-            .pressure_gradient,
-        mps_core::pressure::PressureGradient::Variational
-    );
-    let gradient = error_of(&format!(
-        "{GOOD}[scheme]\npressure_gradient = \"symmetric\"\n"
-    ));
-    assert!(
-        gradient.contains("symmetric") && gradient.contains("variational"),
-        "{gradient}"
-    );
-    let unknown = error_of(&GOOD.replace("spacing = 0.025", "spacing = 0.025\nspaceing = 1"));
-    assert!(unknown.contains("spaceing"), "{unknown}");
-    let range = error_of(&format!("{GOOD}[scheme]\nsurface_threshold = 1.5\n"));
-    assert!(
-        range.contains("scheme.surface_threshold")
-            && range.contains("1.5")
-            && range.contains("(0, 1]"),
-        "{range}"
-    );
-    let dims = error_of(&GOOD.replace("max = [0.1, 0.2]", "max = [0.1, 0.2, 0.3]"));
-    assert!(
-        dims.contains("geometry.fluid[0].max") && dims.contains("2 components"),
-        "{dims}"
-    );
-    let kind = error_of(&GOOD.replace("kind = \"fixed\"", "kind = \"variable\""));
-    assert!(kind.contains("variable"), "{kind}");
-    let direct_tolerance = error_of(&format!(
-        "{GOOD}[solver]\nkind = \"direct\"\ntolerance = 1e-10\n"
-    ));
-    assert!(
-        direct_tolerance.contains("solver.tolerance = 1e-10")
-            && direct_tolerance.contains("solver.kind = \"cg\" only"),
-        "{direct_tolerance}"
-    );
-    let direct_preconditioner = error_of(&format!(
-        "{GOOD}[solver]\nkind = \"direct\"\npreconditioner = \"ic0\"\n"
-    ));
-    assert!(
-        direct_preconditioner.contains("solver.preconditioner = \"ic0\""),
-        "{direct_preconditioner}"
-    );
-    let over_walls = error_of(&GOOD.replace(
-        "min = [0.0, 0.0]\nmax = [0.1, 0.2]",
-        "min = [-0.05, 0.0]\nmax = [0.1, 0.2]",
-    ));
-    assert!(
-        over_walls.contains("geometry.fluid[0]")
-            && over_walls.contains("-0.05")
-            && over_walls.contains("geometry.tank[0]"),
-        "{over_walls}"
-    );
-    let small_domain = error_of(&format!(
-        "{GOOD}[domain]\nmin = [0.0, 0.0]\nmax = [0.5, 0.15]\n"
-    ));
-    assert!(
-        small_domain.contains("domain") && small_domain.contains("geometry.fluid[0]"),
-        "{small_domain}"
-    );
-    let negative = error_of(&GOOD.replace("dt = 0.001", "dt = -0.001"));
-    assert!(
-        negative.contains("time.step.dt") && negative.contains("-0.001"),
-        "{negative}"
-    );
+    let folder = common::validation_file("bad_cases");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 20, "{} bad cases", files.len());
+    for path in files {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expects: Vec<&str> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("# expect: "))
+            .collect();
+        assert!(!expects.is_empty(), "{}: no `# expect:` line", path.display());
+        let message = Case::from_path(&path).unwrap_err().to_string();
+        for expect in expects {
+            assert!(message.contains(expect), "{}: {message}", path.display());
+        }
+        assert_eq!(cli(&["check", path.to_str().unwrap()]), 2, "{}", path.display());
+    }
 }
 
 #[test]
@@ -461,24 +417,7 @@ fn accuracy_options_guard_and_probes_parse_and_bad_values_name_their_key() {
 
 #[test]
 fn sizes_radii_and_thread_counts_that_cannot_run_are_refused_before_allocating() {
-    for (text, key) in [
-        (GOOD.replace("spacing = 0.025", "spacing = 1e-6"), "spacing"),
-        (
-            GOOD.replace("max = [0.5, 0.3]", "max = [0.5, 0.3]\nwall_layers = 100000"),
-            "spacing",
-        ),
-        (
-            GOOD.replace("max = [0.1, 0.2]", "max = [0.01, 0.2]"),
-            "geometry.fluid[0]",
-        ),
-        (
-            format!("{GOOD}[scheme]\nradius = {{ number_density = 1.0, gradient = 2.1, laplacian = 3.1 }}\n"),
-            "scheme.radius.number_density",
-        ),
-    ] {
-        let message = error_of(&text);
-        assert!(message.contains(key), "{key}: {message}");
-    }
+    // The refused sizes and radii are files of tests/data/bad_cases (the test above).
     // A radius beyond the book's 9 × 9 block runs with the right n⁰ (weight::tests pins the value).
     let wide = Case::from_toml(
         &format!("{GOOD}[scheme]\nradius = {{ number_density = 6.0, gradient = 6.0, laplacian = 6.0 }}\n"),

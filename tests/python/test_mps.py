@@ -147,6 +147,18 @@ def test_errors_are_mps_errors_with_their_details(tmp_path):
         mps.Simulation(case).run(every=0)
 
 
+@pytest.mark.parametrize("path", sorted((ROOT / "tests" / "data" / "bad_cases").glob("*.toml")), ids=lambda p: p.stem)
+def test_bad_case_files_raise_case_error_naming_key_value_and_reason(path):
+    expects = [line[len("# expect: "):] for line in path.read_text().splitlines() if line.startswith("# expect: ")]
+    assert expects
+    with pytest.raises(mps.CaseError) as refused:
+        mps.Case.from_toml(path)
+    for expect in expects:
+        assert expect in str(refused.value), str(refused.value)
+    with pytest.raises(mps.MpsError):
+        mps.Case.from_toml_str(path.read_text())
+
+
 def test_a_blown_up_run_raises_run_error():
     case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace({"time.step.dt": 0.01})
     with pytest.raises(mps.RunError) as blown:
