@@ -61,6 +61,14 @@ def test_python_and_cli_give_bitwise_identical_state(tmp_path, run_cli, name, st
     assert np.array_equal(velocities[order], frame["velocity"])
 
 
+def test_progress_is_shown_on_request_and_not_when_stderr_is_not_a_terminal(capfd):
+    case = mps.Case.from_toml(case_path("dam_break_2d_book.toml"))
+    mps.Simulation(case, threads=1).run(steps=5, progress=True)
+    assert "step 5" in capfd.readouterr().err
+    mps.Simulation(case, threads=1).run(steps=5)
+    assert capfd.readouterr().err == ""
+
+
 def test_one_and_two_threads_are_bitwise_identical():
     case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
     states = []

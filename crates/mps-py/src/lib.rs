@@ -5,6 +5,7 @@ mod case;
 mod errors;
 mod operators;
 mod output;
+mod progress;
 mod simulation;
 
 use pyo3::prelude::*;

@@ -3,6 +3,7 @@
 use crate::case::PyCase;
 use crate::errors::run_error;
 use crate::operators::{array_of, vectors_of};
+use crate::progress::Progress;
 use mps_core::case::Case;
 use mps_core::checkpoint::{Checkpoint, OutputState};
 use mps_core::io::{CaseOutput, RunRecord};
@@ -129,7 +130,8 @@ impl PySimulation {
         report_dict(py, &report)
     }
 
-    /// Runs to the case's end time, or to `until` [s], or for `steps` more steps, with the runaway
+    /// Runs to the case's end time, or to `until` [s], or for `steps` more steps (showing progress on
+    /// stderr if `progress`, by default when stderr is a terminal), with the runaway
     /// guard (unless `keep_going`), calling `callback(step, time)` every `every` steps (on this
     /// thread, between two steps; the simulation is busy meanwhile, so reading its state there
     /// raises `RuntimeError`: run in chunks, `run(steps=k)`, to measure as it goes) and writing
@@ -140,7 +142,7 @@ impl PySimulation {
     /// `"limit"` or `"interrupted"`. Ctrl-C stops it after the step in progress with
     /// `KeyboardInterrupt`; an exception in the callback propagates the same way; the simulation
     /// stays at its last completed step.
-    #[pyo3(signature = (until = None, steps = None, every = 1, callback = None, output = false, keep_going = false, overwrite = false, restart = false))]
+    #[pyo3(signature = (until = None, steps = None, every = 1, callback = None, output = false, progress = None, keep_going = false, overwrite = false, restart = false))]
     #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
@@ -150,10 +152,14 @@ impl PySimulation {
         every: u64,
         callback: Option<Py<PyAny>>,
         output: bool,
+        progress: Option<bool>,
         keep_going: bool,
         overwrite: bool,
         restart: bool,
     ) -> PyResult<&'static str> {
+        use std::io::IsTerminal;
+        let mut progress =
+            (progress.unwrap_or_else(|| std::io::stderr().is_terminal())).then(Progress::new);
         if every == 0 {
             return Err(PyValueError::new_err("every must be at least 1"));
         }
@@ -218,6 +224,9 @@ impl PySimulation {
                                 None => Vec::new(),
                             };
                             observers.push(&mut observer);
+                            if let Some(p) = progress.as_mut() {
+                                observers.push(p);
+                            }
                             mps_core::run::run(s, &mut observers, &control)
                         })
                     });

@@ -71,6 +71,7 @@ class Simulation:
         every: int = 1,
         callback: Optional[Callable[[int, float], Any]] = None,
         output: bool = False,
+        progress: Optional[bool] = None,
         keep_going: bool = False,
         overwrite: bool = False,
         restart: bool = False,
