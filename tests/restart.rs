@@ -148,13 +148,14 @@ fn scratch_dir(name: &str) -> PathBuf {
     dir
 }
 
-/// The thesis case with checkpoints every 40 steps, frames every 20 and a wall probe every 5.
+/// The thesis case with checkpoints every 40 steps, frames every 20, and a wall probe, a gauge
+/// and the diagnostics every 5.
 fn thesis_with_checkpoints(dir: &Path) -> PathBuf {
     let text = std::fs::read_to_string(common::root().join("cases/dam_break_2d.toml")).unwrap();
     let text = text.replace(
         "interval = 20",
         "interval = 20\ncheckpoint = { interval = 40 }",
-    ) + "\n[probes]\ninterval = 5\n\n[[probes.pressure]]\nname = \"right\"\nwall = \"x_max\"\nheight = 0.03\n";
+    ) + "\n[probes]\ninterval = 5\ndiagnostics = true\n\n[[probes.pressure]]\nname = \"right\"\nwall = \"x_max\"\nheight = 0.03\n\n[[probes.gauge]]\nname = \"middle\"\nx = 0.5\n";
     let path = dir.join("thesis.toml");
     std::fs::write(&path, text).unwrap();
     path
@@ -171,7 +172,18 @@ fn mps(case: &Path, out: &Path, extra: &[&str]) -> Command {
     command
 }
 
-/// Every file of a run folder but the manifest, the lock and the summary (wall times), by name.
+/// CSV text without its last column (the diagnostics' step wall time).
+fn without_last_column(bytes: &[u8]) -> Vec<u8> {
+    let text = String::from_utf8_lossy(bytes);
+    let lines: Vec<&str> = text
+        .lines()
+        .map(|l| if l.starts_with('#') { l } else { l.rsplit_once(',').map_or(l, |p| p.0) })
+        .collect();
+    lines.join("\n").into_bytes()
+}
+
+/// Every file of a run folder but the manifest, the lock and the summary (wall times), by name;
+/// the diagnostics without their wall-time column, and checkpoints without its length.
 fn run_files(folder: &Path) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(folder)
         .unwrap()
@@ -180,6 +192,16 @@ fn run_files(folder: &Path) -> Vec<(String, Vec<u8>)> {
         .filter(|n| n != "mps_run.json" && n != ".mps.lock" && !n.ends_with("_summary.json"))
         .map(|n| {
             let bytes = std::fs::read(folder.join(&n)).unwrap();
+            let bytes = if n.ends_with("_diagnostics.csv") {
+                without_last_column(&bytes)
+            } else if n.ends_with(".mpsck") {
+                // The diagnostics file's length depends on its wall times.
+                let mut saved = Checkpoint::from_bytes(&bytes).unwrap();
+                saved.output.series.retain(|s| !s.0.ends_with("_diagnostics.csv"));
+                saved.to_bytes()
+            } else {
+                bytes
+            };
             (n, bytes)
         })
         .collect();

@@ -36,8 +36,8 @@ pub struct OutputState {
     pub frames: Vec<(f64, String)>,
     /// The step of the last frame written.
     pub last_frame_step: Option<u64>,
-    /// The length of the probe CSV file \[bytes\], if the case has probes.
-    pub probe_bytes: Option<u64>,
+    /// The length of each CSV series file \[bytes\], by file name ([`crate::series`]).
+    pub series: Vec<(String, u64)>,
 }
 
 /// The state of a run at the end of a step.
@@ -80,7 +80,7 @@ struct Header {
     ghosts: usize,
     frames: Vec<(u64, String)>,
     last_frame_step: Option<u64>,
-    probe_bytes: Option<u64>,
+    series: Vec<(String, u64)>,
 }
 
 /// FNV-1a, 64 bits.
@@ -168,7 +168,7 @@ impl Checkpoint {
                 .map(|(t, f)| (t.to_bits(), f.clone()))
                 .collect(),
             last_frame_step: self.output.last_frame_step,
-            probe_bytes: self.output.probe_bytes,
+            series: self.output.series.clone(),
         };
         let json = serde_json::to_vec(&header).expect("a header of plain values serialises");
         let n = self.len();
@@ -264,7 +264,7 @@ impl Checkpoint {
                     .map(|(t, f)| (f64::from_bits(t), f))
                     .collect(),
                 last_frame_step: header.last_frame_step,
-                probe_bytes: header.probe_bytes,
+                series: header.series,
             },
             position,
             velocity,
@@ -412,7 +412,7 @@ mod tests {
                 (0.1 + 0.2, "a_000001.vtu".into()),
             ],
             last_frame_step: Some(3),
-            probe_bytes: Some(1234),
+            series: vec![("a_pressure.csv".into(), 1234)],
         };
         let checkpoint = Checkpoint::of(&sim, &case, output);
         let bytes = checkpoint.to_bytes();

@@ -31,6 +31,7 @@ pub mod reduce;
 mod rows;
 pub mod run;
 pub mod scheme;
+pub mod series;
 pub mod signal;
 pub mod simulation;
 pub mod time;

@@ -143,11 +143,11 @@ pub struct FlowMeasures {
 }
 
 impl FlowMeasures {
-    /// The measures of `sim`, a simulation of `case`.
-    pub fn of<const D: usize>(sim: &crate::Simulation<D>, case: &crate::case::Case) -> Self {
+    /// The measures of `sim` against `tank` (a case's first: `case.tanks.first()`).
+    pub fn of<const D: usize>(sim: &crate::Simulation<D>, tank: Option<&crate::case::Tank>) -> Self {
         let (s, p) = (sim.particles(), sim.parameters());
         let l0 = p.spacing;
-        let rows = case.tanks.first().map(|t| t.inner_wall_rows(l0));
+        let rows = tank.map(|t| t.inner_wall_rows(l0));
         let (front, column_height) = match rows {
             Some(rows) => (
                 front_position(s, 2.1 * l0, rows[0].0),

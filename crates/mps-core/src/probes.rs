@@ -1,4 +1,5 @@
-//! Pressure probes: the pressure a sensor at a point reads, and their CSV time series.
+//! Probes: the pressure a sensor at a point reads and the depth a wave gauge reads (their CSV
+//! time series: [`crate::series`]).
 //!
 //! A probe at point `x` reads `Σ_j w_j p_j / Σ_j w_j` over fluid and wall particles (not dummies,
 //! which carry no pressure) within `r_e = 2.1 l0` of `x`, with the bounded weight `w = r_e/r − 1`
@@ -7,14 +8,8 @@
 //! front of the centres of the inner wall row, at its height above the floor face (`wall =` in a
 //! case file's `[[probes.pressure]]`, `docs/case-file.md`).
 
-use crate::error::RunError;
 use crate::particles::{Particles, Vector};
-use crate::run::{Observer, StopReason};
-use crate::scheme::StepReport;
-use crate::simulation::Simulation;
 use crate::weight::WeightFunction;
-use std::io::Write;
-use std::path::{Path, PathBuf};
 
 /// The probe's effective radius in l0.
 pub const PROBE_RADIUS: f64 = 2.1;
@@ -59,150 +54,42 @@ pub fn probe_pressure<const D: usize>(
     }
 }
 
-/// Writes `<folder>/<case>_pressure.csv`: a header naming every probe with its point and unit,
-/// then `time, step` and one column per probe, every `interval` steps and at the start. Each row is
-/// flushed as it is written, so a killed run keeps every complete row.
-#[derive(Debug)]
-pub struct ProbeOutput {
-    probes: Vec<PressureProbe>,
-    interval: u64,
-    path: PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
+/// A wave gauge: a vertical line at `x` (and `z` in 3D) \[m\] above a floor row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WaveGauge {
+    /// Column name in the CSV file.
+    pub name: String,
+    /// The line's x \[m\].
+    pub x: f64,
+    /// The line's z \[m\] (3D).
+    pub z: Option<f64>,
+    /// The centre height of the floor's inner wall row \[m\] (its face is half a spacing above).
+    pub floor: f64,
+}
+
+/// The water depth a gauge reads \[m\]: the highest fluid particle within l0 of the gauge line
+/// (horizontally) that is `connected` (has a fluid neighbour within 2.1 l0, the front rule's
+/// connectivity, so that flying droplets do not count), plus l0/2, above the floor face; NaN
+/// when no such particle is there (dry).
+pub fn gauge_height<const D: usize>(
+    particles: &Particles<D>,
+    connected: &[bool],
+    gauge: &WaveGauge,
     spacing: f64,
-    bytes: u64,
-    resumed: bool,
-}
-
-impl ProbeOutput {
-    /// Creates the CSV file (replacing one of the same name) and writes its header.
-    pub fn create(
-        folder: &Path,
-        name: &str,
-        probes: &[PressureProbe],
-        interval: u64,
-        spacing: f64,
-    ) -> Result<Self, RunError> {
-        let path = folder.join(format!("{name}_pressure.csv"));
-        let io = |cause| RunError::Output {
-            path: path.clone(),
-            cause,
-        };
-        std::fs::create_dir_all(folder).map_err(io)?;
-        let mut file = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io)?);
-        let mut header = String::from("# pressure probes [Pa]: Σ w p / Σ w over fluid and wall particles within 2.1 l0 (bounded weight); NaN: none in range\n");
-        for p in probes {
-            header.push_str(&format!("# {} at {:?} m\n", p.name, p.point));
-        }
-        header.push_str("time_s,step");
-        for p in probes {
-            header.push_str(&format!(",{}_Pa", p.name));
-        }
-        header.push('\n');
-        file.write_all(header.as_bytes()).map_err(io)?;
-        file.flush().map_err(io)?;
-        Ok(ProbeOutput {
-            probes: probes.to_vec(),
-            interval: interval.max(1),
-            path,
-            file,
-            spacing,
-            bytes: header.len() as u64,
-            resumed: false,
-        })
-    }
-
-    /// Continues the CSV file of a checkpointed run: it is cut back to its first `bytes` bytes
-    /// (its length at the checkpoint) and rows are appended; no row for the starting state.
-    pub fn resume(
-        folder: &Path,
-        name: &str,
-        probes: &[PressureProbe],
-        interval: u64,
-        spacing: f64,
-        bytes: u64,
-    ) -> Result<Self, RunError> {
-        let path = folder.join(format!("{name}_pressure.csv"));
-        let io = |cause| RunError::Output {
-            path: path.clone(),
-            cause,
-        };
-        let file = std::fs::OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .map_err(io)?;
-        let length = file.metadata().map_err(io)?.len();
-        if length < bytes {
-            return Err(RunError::Checkpoint {
-                path: path.clone(),
-                reason: format!(
-                    "the probe file has {length} bytes, fewer than the {bytes} it had at the checkpoint"
-                ),
-            });
-        }
-        file.set_len(bytes).map_err(io)?;
-        Ok(ProbeOutput {
-            probes: probes.to_vec(),
-            interval: interval.max(1),
-            path,
-            file: std::io::BufWriter::new(file),
-            spacing,
-            bytes,
-            resumed: true,
-        })
-    }
-
-    /// Bytes written to the CSV file (all flushed).
-    pub fn bytes(&self) -> u64 {
-        self.bytes
-    }
-
-    /// The CSV path.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    fn row<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
-        let mut line = format!("{:e},{}", sim.time(), sim.step_count());
-        for p in &self.probes {
-            let point = Vector::<D>::from_fn(|d, _| p.point[d]);
-            line.push_str(&format!(
-                ",{:e}",
-                probe_pressure(sim.particles(), &point, self.spacing)
-            ));
-        }
-        line.push('\n');
-        let path = &self.path;
-        let io = |cause| RunError::Output {
-            path: path.clone(),
-            cause,
-        };
-        self.file.write_all(line.as_bytes()).map_err(io)?;
-        self.file.flush().map_err(io)?;
-        self.bytes += line.len() as u64;
-        Ok(())
-    }
-}
-
-impl<const D: usize> Observer<D> for ProbeOutput {
-    fn start(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
-        if self.resumed {
-            return Ok(());
-        }
-        self.row(sim)
-    }
-
-    fn after_step(&mut self, sim: &Simulation<D>, _report: &StepReport) -> Result<(), RunError> {
-        if sim.step_count() % self.interval == 0 {
-            self.row(sim)?;
-        }
-        Ok(())
-    }
-
-    fn finish(&mut self, _sim: &Simulation<D>, _reason: StopReason) -> Result<(), RunError> {
-        self.file.flush().map_err(|cause| RunError::Output {
-            path: self.path.clone(),
-            cause,
-        })
+) -> f64 {
+    let near = |i: usize| {
+        let p = &particles.position[i];
+        (p[0] - gauge.x).abs() < spacing
+            && gauge.z.is_none_or(|z| D < 3 || (p[2] - z).abs() < spacing)
+    };
+    let top = (0..particles.len())
+        .filter(|&i| connected[i] && near(i))
+        .map(|i| particles.position[i][1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    if top == f64::NEG_INFINITY {
+        f64::NAN
+    } else {
+        top + 0.5 * spacing - (gauge.floor + 0.5 * spacing)
     }
 }
 
@@ -242,6 +129,25 @@ mod tests {
             5.0
         );
         assert!(probe_pressure(&uniform, &Vector::<2>::new(5.0, 0.0), l0).is_nan());
+    }
+
+    #[test]
+    fn a_gauge_reads_the_highest_connected_fluid_near_its_line_above_the_floor_face() {
+        use ParticleKind::*;
+        let l0 = 0.1;
+        let at = |x: f64, y: f64| Vector::<2>::new(x, y);
+        // A column at x = 0.5 from y = 0.1 to 0.4, a droplet above it, fluid elsewhere.
+        let mut position: Vec<_> = (1..=4).map(|k| at(0.5, 0.1 * k as f64)).collect();
+        position.extend([at(0.5, 1.5), at(0.9, 0.1), at(0.58, 0.8), at(0.9, 0.2)]);
+        let n = position.len();
+        let s = Particles::new(position, vec![Fluid; n]);
+        let connected = crate::measures::connected_fluid(&s, 2.1 * l0);
+        let gauge = |x: f64| WaveGauge { name: "g".into(), x, z: None, floor: 0.0 };
+        // The top of the column (0.4) plus l0/2, above the floor face at 0.05; the droplet at 1.5
+        // and the lone particle at x = 0.58 (within l0 of the line) are not connected.
+        let h = gauge_height(&s, &connected, &gauge(0.5), l0);
+        assert!((h - 0.4).abs() < 1e-12, "{h}");
+        assert!(gauge_height(&s, &connected, &gauge(0.2), l0).is_nan());
     }
 
     #[test]

@@ -357,7 +357,7 @@ impl PySimulation {
     /// `mechanical_energy` [J, per metre of depth in 2D], `max_speed` [m/s], and
     /// `density_error_mean` / `density_error_max` (|n* − n⁰|/n⁰ over inner fluid).
     fn measures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let m = with_simulation!(&self.inner, s => FlowMeasures::of(s, &self.case));
+        let m = with_simulation!(&self.inner, s => FlowMeasures::of(s, self.case.tanks.first()));
         let d = PyDict::new(py);
         d.set_item("front", m.front)?;
         d.set_item("column_height", m.column_height)?;

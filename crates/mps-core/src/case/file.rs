@@ -59,6 +59,25 @@ pub struct ProbesFile {
     /// Pressure probes.
     #[serde(default)]
     pub pressure: Vec<PressureProbeFile>,
+    /// Wave gauges.
+    #[serde(default)]
+    pub gauge: Vec<GaugeFile>,
+    /// Whether to write the diagnostics series (default false).
+    pub diagnostics: Option<bool>,
+}
+
+/// `[[probes.gauge]]`: a wave gauge on the vertical line at `x` (and `z` in 3D).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaugeFile {
+    /// Column name.
+    pub name: String,
+    /// The line's x \[m\].
+    pub x: f64,
+    /// The line's z \[m\] (3D only).
+    pub z: Option<f64>,
+    /// Which tank's floor (default 0).
+    pub tank: Option<usize>,
 }
 
 /// `[[probes.pressure]]`: at a `point`, or on a tank's wall face (`wall`, `height`, `across`).

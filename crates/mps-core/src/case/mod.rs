@@ -58,7 +58,11 @@ pub struct Case {
     pub guard: crate::run::GuardOptions,
     /// Pressure probes.
     pub probes: Vec<crate::probes::PressureProbe>,
-    /// Steps between probe rows.
+    /// Wave gauges.
+    pub gauges: Vec<crate::probes::WaveGauge>,
+    /// Whether the diagnostics series is written.
+    pub diagnostics: bool,
+    /// Steps between rows of the probe, gauge and diagnostics series.
     pub probe_interval: u64,
     /// Steps between checkpoints (one is also written when a run stops).
     pub checkpoint_interval: u64,

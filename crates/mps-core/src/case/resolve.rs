@@ -5,7 +5,7 @@ use super::geometry::{self, FluidBlock, FluidOverWall, Tank};
 use super::Case;
 use crate::error::CaseError;
 use crate::pressure::{Preconditioner, PressureGradient, PressureLaplacian, Solver, SourceTerm};
-use crate::probes::PressureProbe;
+use crate::probes::{PressureProbe, WaveGauge};
 use crate::run::GuardOptions;
 use crate::time::TimeStepping;
 use crate::weight::WeightSpec;
@@ -387,6 +387,59 @@ fn guard(file: GuardFile) -> Result<GuardOptions, CaseError> {
     })
 }
 
+/// A CSV column name: non-empty, without comma, quote or newline.
+fn column_name(key: String, name: &str) -> Result<(), CaseError> {
+    if name.is_empty() || name.contains([',', '\n', '"']) {
+        return Err(CaseError::invalid(
+            key,
+            name,
+            "must be a non-empty CSV column name (no comma, quote or newline)",
+        ));
+    }
+    Ok(())
+}
+
+fn gauges(
+    file: &ProbesFile,
+    dimension: usize,
+    spacing: f64,
+    tanks: &[Tank],
+) -> Result<Vec<WaveGauge>, CaseError> {
+    let mut gauges: Vec<WaveGauge> = Vec::new();
+    for (k, g) in file.gauge.iter().enumerate() {
+        let key = |name: &str| format!("probes.gauge[{k}].{name}");
+        column_name(key("name"), &g.name)?;
+        if gauges.iter().any(|q| q.name == g.name) {
+            return Err(CaseError::invalid(key("name"), &g.name, "is used by another gauge"));
+        }
+        if !g.x.is_finite() {
+            return Err(CaseError::invalid(key("x"), g.x, "must be finite"));
+        }
+        let z = match (g.z, dimension) {
+            (Some(z), 3) if z.is_finite() => Some(z),
+            (Some(z), 3) => return Err(CaseError::invalid(key("z"), z, "must be finite")),
+            (None, 3) => {
+                return Err(CaseError::invalid(key("z"), "missing", "a 3D gauge needs its z"))
+            }
+            (Some(z), _) => {
+                return Err(CaseError::invalid(key("z"), z, "applies to 3D cases only"))
+            }
+            (None, _) => None,
+        };
+        let index = g.tank.unwrap_or(0);
+        let tank = tanks.get(index).ok_or_else(|| {
+            CaseError::invalid(key("tank"), index, format!("there are {} tanks", tanks.len()))
+        })?;
+        gauges.push(WaveGauge {
+            name: g.name.clone(),
+            x: g.x,
+            z,
+            floor: tank.inner_wall_rows(spacing)[1].0,
+        });
+    }
+    Ok(gauges)
+}
+
 fn probes(
     file: &ProbesFile,
     dimension: usize,
@@ -396,13 +449,7 @@ fn probes(
     let mut probes = Vec::new();
     for (k, p) in file.pressure.iter().enumerate() {
         let key = |name: &str| format!("probes.pressure[{k}].{name}");
-        if p.name.is_empty() || p.name.contains([',', '\n', '"']) {
-            return Err(CaseError::invalid(
-                key("name"),
-                &p.name,
-                "must be a non-empty CSV column name (no comma, quote or newline)",
-            ));
-        }
+        column_name(key("name"), &p.name)?;
         if probes.iter().any(|q: &PressureProbe| q.name == p.name) {
             return Err(CaseError::invalid(
                 key("name"),
@@ -757,6 +804,8 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         output_fields: file.output.fields.unwrap_or_else(|| Field::ALL.to_vec()),
         guard: guard(file.guard)?,
         probes: probes(&file.probes, dimension, spacing, &tanks)?,
+        gauges: gauges(&file.probes, dimension, spacing, &tanks)?,
+        diagnostics: file.probes.diagnostics.unwrap_or(false),
         probe_interval: match file.probes.interval {
             Some(0) => {
                 return Err(CaseError::invalid(

@@ -1,27 +1,27 @@
-//! Everything a run of a case writes, as one [`Observer`]: frames, probe series and checkpoints in a
+//! Everything a run of a case writes, as one [`Observer`]: frames, CSV series and checkpoints in a
 //! claimed folder; and the continuation of such a run from its newest checkpoint.
 
 use super::{Claim, FrameOutput, FrameWriter, OutputFolder};
 use crate::case::Case;
 use crate::checkpoint::{self, Checkpoint, OutputState};
 use crate::error::RunError;
-use crate::probes::ProbeOutput;
+use crate::series::{SeriesKind, SeriesOutput};
 use crate::run::{Observer, StopReason};
 use crate::scheme::StepReport;
 use crate::simulation::Simulation;
 use std::path::Path;
 use std::time::Instant;
 
-/// The output a case asks for: its frames ([`FrameOutput`]), the CSV series of its probes
-/// ([`ProbeOutput`]) and its checkpoints (every `output.checkpoint.interval` steps and whenever
+/// The output a case asks for: its frames ([`FrameOutput`]), its CSV series of probes, gauges
+/// and diagnostics ([`SeriesOutput`]) and its checkpoints (every `output.checkpoint.interval` steps and whenever
 /// the run ends without error; the newest `keep` are kept). The command line and the Python
 /// package both write a run's files through this.
 #[derive(Debug)]
 pub struct CaseOutput {
     /// The frames.
     pub frames: FrameOutput,
-    /// The probe series, if the case has probes.
-    pub probes: Option<ProbeOutput>,
+    /// The CSV series the case asks for.
+    pub series: Vec<SeriesOutput>,
     /// The claimed folder (its lock lasts as long as the output).
     pub folder: OutputFolder,
     case: Case,
@@ -40,20 +40,13 @@ impl CaseOutput {
         };
         let claimed = OutputFolder::claim(folder, &case.name, claim)?;
         let writer = FrameWriter::create(folder, &case.name, &case.output_fields)?;
-        let probes = (!case.probes.is_empty())
-            .then(|| {
-                ProbeOutput::create(
-                    folder,
-                    &case.name,
-                    &case.probes,
-                    case.probe_interval,
-                    case.spacing,
-                )
-            })
-            .transpose()?;
+        let series = SeriesKind::of_case(case)
+            .into_iter()
+            .map(|kind| SeriesOutput::create(folder, case, kind))
+            .collect::<Result<_, _>>()?;
         Ok(CaseOutput {
             frames: FrameOutput::new(writer, case.output_interval),
-            probes,
+            series,
             folder: claimed,
             case: case.clone(),
             last_checkpoint: None,
@@ -64,7 +57,7 @@ impl CaseOutput {
     /// Continues the run of `case` in `folder` from its newest checkpoint, which is returned (build
     /// the simulation with [`Simulation::resume`]). `case` may differ from the checkpointed case
     /// only in `time.end` ([`Checkpoint::check_case`]). Whatever the run wrote after the checkpoint
-    /// is dropped: later frames and the diagnostic frame, probe rows, the summary and temporary
+    /// is dropped: later frames and the diagnostic frame, CSV rows, the summary and temporary
     /// files.
     pub fn resume(case: &Case, folder: &Path) -> Result<(Self, Checkpoint), RunError> {
         let claimed = OutputFolder::claim(folder, &case.name, Claim::Restart)?;
@@ -99,26 +92,23 @@ impl CaseOutput {
             &case.output_fields,
             &saved.output.frames,
         )?;
-        let probes = match saved.output.probe_bytes {
-            Some(bytes) if !case.probes.is_empty() => Some(ProbeOutput::resume(
-                folder,
-                &case.name,
-                &case.probes,
-                case.probe_interval,
-                case.spacing,
-                bytes,
-            )?),
-            None if case.probes.is_empty() => None,
-            _ => {
-                return Err(RunError::Checkpoint {
-                    path,
-                    reason: "its probe state does not match the case's probes".into(),
-                })
-            }
-        };
+        let series = SeriesKind::of_case(case)
+            .into_iter()
+            .map(|kind| {
+                let name = SeriesOutput::file_name(&case.name, &kind);
+                let bytes = saved.output.series.iter().find(|s| s.0 == name);
+                match bytes {
+                    Some(&(_, bytes)) => SeriesOutput::resume(folder, case, kind, bytes),
+                    None => Err(RunError::Checkpoint {
+                        path: path.clone(),
+                        reason: format!("it holds no state of the series {name}"),
+                    }),
+                }
+            })
+            .collect::<Result<_, _>>()?;
         let output = CaseOutput {
             frames: FrameOutput::resume(writer, case.output_interval, saved.output.last_frame_step),
-            probes,
+            series,
             folder: claimed,
             case: case.clone(),
             last_checkpoint: Some(step),
@@ -142,7 +132,7 @@ impl CaseOutput {
         OutputState {
             frames: self.frames.writer().series().frames().to_vec(),
             last_frame_step: self.frames.last_frame_step(),
-            probe_bytes: self.probes.as_ref().map(ProbeOutput::bytes),
+            series: self.series.iter().map(|s| (s.name(), s.bytes())).collect(),
         }
     }
 
@@ -175,16 +165,16 @@ impl CaseOutput {
 impl<const D: usize> Observer<D> for CaseOutput {
     fn start(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
         self.frames.start(sim)?;
-        if let Some(p) = self.probes.as_mut() {
-            Observer::<D>::start(p, sim)?;
+        for s in &mut self.series {
+            Observer::<D>::start(s, sim)?;
         }
         Ok(())
     }
 
     fn after_step(&mut self, sim: &Simulation<D>, report: &StepReport) -> Result<(), RunError> {
         self.frames.after_step(sim, report)?;
-        if let Some(p) = self.probes.as_mut() {
-            p.after_step(sim, report)?;
+        for s in &mut self.series {
+            s.after_step(sim, report)?;
         }
         if sim.step_count() % self.case.checkpoint_interval == 0 {
             self.checkpoint(sim)?;
@@ -194,8 +184,8 @@ impl<const D: usize> Observer<D> for CaseOutput {
 
     fn finish(&mut self, sim: &Simulation<D>, reason: StopReason) -> Result<(), RunError> {
         self.frames.finish(sim, reason)?;
-        if let Some(p) = self.probes.as_mut() {
-            Observer::<D>::finish(p, sim, reason)?;
+        for s in &mut self.series {
+            Observer::<D>::finish(s, sim, reason)?;
         }
         self.checkpoint(sim)
     }

@@ -1,0 +1,106 @@
+//! Probes, gauges and diagnostics in still water, through the CSV series a run writes: pressure
+//! probes at 0.25 H and 0.75 H depth and in a bottom corner read ρ g h, a wave gauge reads the
+//! depth, and the diagnostics series has a row per step.
+
+mod common;
+
+use mps_core::case::Case;
+use mps_core::io::CaseOutput;
+use mps_core::run::RunControl;
+use mps_core::{with_simulation, DynSimulation};
+use std::path::Path;
+
+/// The rows of a CSV series (`#` lines skipped) as a header and rows of numbers.
+fn series(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header = lines.next().unwrap().split(',').map(str::to_owned).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Runs the still-water case `name` with probes at the centre line at depths 0.25 H and 0.75 H,
+/// a probe in the bottom corner of the x_min wall, a gauge at the centre and the diagnostics,
+/// to `end`; checks the probes' means over t ≥ `settled` against ρ g (H − y), H the initial depth
+/// (the weight of the water above), and the gauge against H within l0.
+fn still_water(name: &str, settled: f64, end: f64) {
+    let text = std::fs::read_to_string(common::root().join("cases").join(name)).unwrap();
+    let case = Case::from_toml(&text, "still", Path::new(".")).unwrap();
+    let (l0, d) = (case.spacing, case.dimension);
+    let depth = 0.2; // the fluid block's height, from the floor face
+    let floor_face = 0.5 * l0;
+    let centre = |y: f64| match d {
+        2 => format!("[0.1, {y}]"),
+        _ => format!("[0.1, {y}, 0.1]"),
+    };
+    let z = if d == 3 { "z = 0.1\n" } else { "" };
+    let probes = format!(
+        "\n[probes]\ninterval = 10\ndiagnostics = true\n\
+         [[probes.pressure]]\nname = \"quarter\"\npoint = {}\n\
+         [[probes.pressure]]\nname = \"three_quarters\"\npoint = {}\n\
+         [[probes.pressure]]\nname = \"corner\"\nwall = \"x_min\"\nheight = 0.0\n\
+         [[probes.gauge]]\nname = \"centre\"\nx = 0.1\n{z}",
+        centre(floor_face + 0.75 * depth),
+        centre(floor_face + 0.25 * depth)
+    );
+    let case = Case::from_toml(&(text + &probes), "still", Path::new("."))
+        .unwrap()
+        .replace(&[("time.end".into(), toml::Value::Float(end))])
+        .unwrap();
+    let folder = std::env::temp_dir().join(format!("mps_probes_{d}d_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&folder);
+    let mut output = CaseOutput::create(&case, &folder, false).unwrap();
+    let mut sim = DynSimulation::from_case(&case);
+    with_simulation!(&mut sim, s => {
+        mps_core::run::run(s, &mut output.observers(), &RunControl::default()).unwrap()
+    });
+    drop(output);
+    let (header, rows) = series(&folder.join("still_pressure.csv"));
+    assert_eq!(header, ["time_s", "step", "quarter_Pa", "three_quarters_Pa", "corner_Pa"]);
+    let (gauge_header, gauges) = series(&folder.join("still_gauges.csv"));
+    assert_eq!(gauge_header, ["time_s", "step", "centre_m"]);
+    let mean = |rows: &[Vec<f64>], column: usize| {
+        let late: Vec<f64> = rows.iter().filter(|r| r[0] >= settled).map(|r| r[column]).collect();
+        assert!(late.len() > 10, "rows after {settled} s");
+        late.iter().sum::<f64>() / late.len() as f64
+    };
+    let surface = mean(&gauges, 2);
+    assert!((surface - depth).abs() < l0, "{d}D gauge {surface} m against the depth {depth} m");
+    let rho_g = case.density * 9.8;
+    // The target is 5 %; measured (docs/validation.md §8) the probes read 2–9 % (2D) and 4–13 %
+    // (3D) below ρ g (H − y), so the guard is the measured figure plus a margin of 2 points.
+    let tolerance = if d == 2 { 0.11 } else { 0.15 };
+    for (column, height) in [(2, 0.75 * depth), (3, 0.25 * depth), (4, 0.0)] {
+        let expected = rho_g * (depth - height);
+        let read = mean(&rows, column);
+        println!(
+            "{d}D {}: {read:.1} Pa against ρ g (H − y) = {expected:.1} Pa ({:+.2} %)",
+            header[column],
+            100.0 * (read / expected - 1.0)
+        );
+        assert!(
+            (read - expected).abs() < tolerance * expected,
+            "{d}D {}: {read} Pa against ρ g (H − y) = {expected} Pa",
+            header[column]
+        );
+    }
+    println!("{d}D gauge: {surface:.5} m against the initial depth {depth} m");
+    let (diagnostics, steps) = series(&folder.join("still_diagnostics.csv"));
+    assert_eq!(diagnostics[2], "dt_s");
+    assert_eq!(diagnostics.last().unwrap(), "step_wall_s");
+    assert!(steps.iter().all(|r| r.iter().all(|v| v.is_finite())), "NaN in diagnostics");
+    assert!(steps.len() > 10 && steps.last().unwrap()[11] > 0.0, "CG iterations recorded");
+    std::fs::remove_dir_all(folder).unwrap();
+}
+
+#[test]
+fn probes_and_a_gauge_read_still_water_2d() {
+    still_water("hydrostatic_2d.toml", 2.0, 2.5);
+}
+
+#[test]
+fn probes_and_a_gauge_read_still_water_3d() {
+    still_water("hydrostatic_3d.toml", 3.5, 4.0);
+}
