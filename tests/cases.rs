@@ -213,12 +213,21 @@ fn bad_case_files_are_rejected_naming_key_value_and_reason() {
             .lines()
             .filter_map(|l| l.strip_prefix("# expect: "))
             .collect();
-        assert!(!expects.is_empty(), "{}: no `# expect:` line", path.display());
+        assert!(
+            !expects.is_empty(),
+            "{}: no `# expect:` line",
+            path.display()
+        );
         let message = Case::from_path(&path).unwrap_err().to_string();
         for expect in expects {
             assert!(message.contains(expect), "{}: {message}", path.display());
         }
-        assert_eq!(cli(&["check", path.to_str().unwrap()]), 2, "{}", path.display());
+        assert_eq!(
+            cli(&["check", path.to_str().unwrap()]),
+            2,
+            "{}",
+            path.display()
+        );
     }
 }
 

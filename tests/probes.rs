@@ -14,7 +14,12 @@ use std::path::Path;
 fn series(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let header = lines.next().unwrap().split(',').map(str::to_owned).collect();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
     let rows = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
@@ -58,16 +63,32 @@ fn still_water(name: &str, settled: f64, end: f64) {
     });
     drop(output);
     let (header, rows) = series(&folder.join("still_pressure.csv"));
-    assert_eq!(header, ["time_s", "step", "quarter_Pa", "three_quarters_Pa", "corner_Pa"]);
+    assert_eq!(
+        header,
+        [
+            "time_s",
+            "step",
+            "quarter_Pa",
+            "three_quarters_Pa",
+            "corner_Pa"
+        ]
+    );
     let (gauge_header, gauges) = series(&folder.join("still_gauges.csv"));
     assert_eq!(gauge_header, ["time_s", "step", "centre_m"]);
     let mean = |rows: &[Vec<f64>], column: usize| {
-        let late: Vec<f64> = rows.iter().filter(|r| r[0] >= settled).map(|r| r[column]).collect();
+        let late: Vec<f64> = rows
+            .iter()
+            .filter(|r| r[0] >= settled)
+            .map(|r| r[column])
+            .collect();
         assert!(late.len() > 10, "rows after {settled} s");
         late.iter().sum::<f64>() / late.len() as f64
     };
     let surface = mean(&gauges, 2);
-    assert!((surface - depth).abs() < l0, "{d}D gauge {surface} m against the depth {depth} m");
+    assert!(
+        (surface - depth).abs() < l0,
+        "{d}D gauge {surface} m against the depth {depth} m"
+    );
     let rho_g = case.density * 9.8;
     // The target is 5 %; measured (docs/validation.md §8) the probes read 2–9 % (2D) and 4–13 %
     // (3D) below ρ g (H − y), so the guard is the measured figure plus a margin of 2 points.
@@ -90,8 +111,14 @@ fn still_water(name: &str, settled: f64, end: f64) {
     let (diagnostics, steps) = series(&folder.join("still_diagnostics.csv"));
     assert_eq!(diagnostics[2], "dt_s");
     assert_eq!(diagnostics.last().unwrap(), "step_wall_s");
-    assert!(steps.iter().all(|r| r.iter().all(|v| v.is_finite())), "NaN in diagnostics");
-    assert!(steps.len() > 10 && steps.last().unwrap()[11] > 0.0, "CG iterations recorded");
+    assert!(
+        steps.iter().all(|r| r.iter().all(|v| v.is_finite())),
+        "NaN in diagnostics"
+    );
+    assert!(
+        steps.len() > 10 && steps.last().unwrap()[11] > 0.0,
+        "CG iterations recorded"
+    );
     std::fs::remove_dir_all(folder).unwrap();
 }
 

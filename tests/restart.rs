@@ -177,7 +177,13 @@ fn without_last_column(bytes: &[u8]) -> Vec<u8> {
     let text = String::from_utf8_lossy(bytes);
     let lines: Vec<&str> = text
         .lines()
-        .map(|l| if l.starts_with('#') { l } else { l.rsplit_once(',').map_or(l, |p| p.0) })
+        .map(|l| {
+            if l.starts_with('#') {
+                l
+            } else {
+                l.rsplit_once(',').map_or(l, |p| p.0)
+            }
+        })
         .collect();
     lines.join("\n").into_bytes()
 }
@@ -197,7 +203,10 @@ fn run_files(folder: &Path) -> Vec<(String, Vec<u8>)> {
             } else if n.ends_with(".mpsck") {
                 // The diagnostics file's length depends on its wall times.
                 let mut saved = Checkpoint::from_bytes(&bytes).unwrap();
-                saved.output.series.retain(|s| !s.0.ends_with("_diagnostics.csv"));
+                saved
+                    .output
+                    .series
+                    .retain(|s| !s.0.ends_with("_diagnostics.csv"));
                 saved.to_bytes()
             } else {
                 bytes

@@ -144,7 +144,10 @@ pub struct FlowMeasures {
 
 impl FlowMeasures {
     /// The measures of `sim` against `tank` (a case's first: `case.tanks.first()`).
-    pub fn of<const D: usize>(sim: &crate::Simulation<D>, tank: Option<&crate::case::Tank>) -> Self {
+    pub fn of<const D: usize>(
+        sim: &crate::Simulation<D>,
+        tank: Option<&crate::case::Tank>,
+    ) -> Self {
         let (s, p) = (sim.particles(), sim.parameters());
         let l0 = p.spacing;
         let rows = tank.map(|t| t.inner_wall_rows(l0));

@@ -142,7 +142,12 @@ mod tests {
         let n = position.len();
         let s = Particles::new(position, vec![Fluid; n]);
         let connected = crate::measures::connected_fluid(&s, 2.1 * l0);
-        let gauge = |x: f64| WaveGauge { name: "g".into(), x, z: None, floor: 0.0 };
+        let gauge = |x: f64| WaveGauge {
+            name: "g".into(),
+            x,
+            z: None,
+            floor: 0.0,
+        };
         // The top of the column (0.4) plus l0/2, above the floor face at 0.05; the droplet at 1.5
         // and the lone particle at x = 0.58 (within l0 of the line) are not connected.
         let h = gauge_height(&s, &connected, &gauge(0.5), l0);

@@ -27,7 +27,11 @@ impl Progress {
         let wall = self.started.elapsed().as_secs_f64();
         let (time, end) = (sim.time(), sim.end_time());
         let done = (time - self.start_time) / (end - self.start_time).max(f64::MIN_POSITIVE);
-        let left = if done > 0.0 { wall * (1.0 - done) / done } else { f64::NAN };
+        let left = if done > 0.0 {
+            wall * (1.0 - done) / done
+        } else {
+            f64::NAN
+        };
         let _ = write!(
             std::io::stderr(),
             "\rt = {time:.4} / {end} s ({:.1} %), step {}, {wall:.1} s wall, about {left:.0} s left   ",
@@ -46,7 +50,10 @@ impl<const D: usize> Observer<D> for Progress {
     }
 
     fn after_step(&mut self, sim: &Simulation<D>, _report: &StepReport) -> Result<(), RunError> {
-        if self.shown.is_none_or(|t| t.elapsed() > Duration::from_millis(250)) {
+        if self
+            .shown
+            .is_none_or(|t| t.elapsed() > Duration::from_millis(250))
+        {
             self.show(sim);
         }
         Ok(())

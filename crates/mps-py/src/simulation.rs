@@ -41,7 +41,9 @@ struct Callback {
 impl<const D: usize> Observer<D> for Callback {
     fn after_step(&mut self, sim: &Simulation<D>, report: &StepReport) -> Result<(), RunError> {
         self.last = Some(*report);
-        if self.every.is_some_and(|every| sim.step_count() % every == 0)
+        if self
+            .every
+            .is_some_and(|every| sim.step_count() % every == 0)
             && self.requests.send((sim.step_count(), sim.time())).is_ok()
         {
             // The Python thread replies once the callback has returned (or raised, which sets

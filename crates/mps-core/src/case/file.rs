@@ -392,6 +392,22 @@ pub struct OutputFile {
     /// Checkpoints (`{ interval, keep }`).
     #[serde(default)]
     pub checkpoint: CheckpointFile,
+    /// Snapshots (`{ times, color, size, range }`).
+    pub snapshots: Option<SnapshotsFile>,
+}
+
+/// `[output] snapshots = { times = [0.4, 0.8], color = "pressure" }`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SnapshotsFile {
+    /// Times \[s\].
+    pub times: Vec<f64>,
+    /// `"pressure"` (default) or `"speed"`.
+    pub color: Option<crate::io::SnapshotColor>,
+    /// `[width, height]` in pixels (default `[800, 500]`).
+    pub size: Option<[u32; 2]>,
+    /// `[min, max]` of the colour scale (default 0 to ρ g H₀ or sqrt(2 g H₀)).
+    pub range: Option<[f64; 2]>,
 }
 
 /// `[output] checkpoint = { interval = 1000, keep = 2 }`.

@@ -68,6 +68,8 @@ pub struct Case {
     pub checkpoint_interval: u64,
     /// How many checkpoints are kept (the newest).
     pub checkpoint_keep: usize,
+    /// The snapshots to draw, if any.
+    pub snapshots: Option<crate::io::Snapshots>,
     /// The TOML text (for [`Case::replace`]).
     pub(crate) source: String,
     /// The folder relative paths resolve against.

@@ -4,6 +4,7 @@ use super::file::*;
 use super::geometry::{self, FluidBlock, FluidOverWall, Tank};
 use super::Case;
 use crate::error::CaseError;
+use crate::io::{SnapshotColor, Snapshots};
 use crate::pressure::{Preconditioner, PressureGradient, PressureLaplacian, Solver, SourceTerm};
 use crate::probes::{PressureProbe, WaveGauge};
 use crate::run::GuardOptions;
@@ -410,7 +411,11 @@ fn gauges(
         let key = |name: &str| format!("probes.gauge[{k}].{name}");
         column_name(key("name"), &g.name)?;
         if gauges.iter().any(|q| q.name == g.name) {
-            return Err(CaseError::invalid(key("name"), &g.name, "is used by another gauge"));
+            return Err(CaseError::invalid(
+                key("name"),
+                &g.name,
+                "is used by another gauge",
+            ));
         }
         if !g.x.is_finite() {
             return Err(CaseError::invalid(key("x"), g.x, "must be finite"));
@@ -419,7 +424,11 @@ fn gauges(
             (Some(z), 3) if z.is_finite() => Some(z),
             (Some(z), 3) => return Err(CaseError::invalid(key("z"), z, "must be finite")),
             (None, 3) => {
-                return Err(CaseError::invalid(key("z"), "missing", "a 3D gauge needs its z"))
+                return Err(CaseError::invalid(
+                    key("z"),
+                    "missing",
+                    "a 3D gauge needs its z",
+                ))
             }
             (Some(z), _) => {
                 return Err(CaseError::invalid(key("z"), z, "applies to 3D cases only"))
@@ -428,7 +437,11 @@ fn gauges(
         };
         let index = g.tank.unwrap_or(0);
         let tank = tanks.get(index).ok_or_else(|| {
-            CaseError::invalid(key("tank"), index, format!("there are {} tanks", tanks.len()))
+            CaseError::invalid(
+                key("tank"),
+                index,
+                format!("there are {} tanks", tanks.len()),
+            )
         })?;
         gauges.push(WaveGauge {
             name: g.name.clone(),
@@ -657,6 +670,45 @@ fn check_size(
     Ok(())
 }
 
+fn snapshots(file: &SnapshotsFile) -> Result<Snapshots, CaseError> {
+    let key = "output.snapshots";
+    if file.times.is_empty()
+        || file.times.iter().any(|t| !(t.is_finite() && *t >= 0.0))
+        || file.times.windows(2).any(|w| w[1] <= w[0])
+    {
+        return Err(CaseError::invalid(
+            format!("{key}.times"),
+            &file.times,
+            "must be one or more finite times ≥ 0, ascending",
+        ));
+    }
+    let size = file.size.unwrap_or([800, 500]);
+    if !(200..=4000).contains(&size[0]) || !(150..=4000).contains(&size[1]) {
+        return Err(CaseError::invalid(
+            format!("{key}.size"),
+            size,
+            "must be [width, height] in pixels, 200–4000 by 150–4000",
+        ));
+    }
+    let range = match file.range {
+        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && hi > lo => Some((lo, hi)),
+        Some(r) => {
+            return Err(CaseError::invalid(
+                format!("{key}.range"),
+                r,
+                "must be [min, max], finite, min < max",
+            ))
+        }
+        None => None,
+    };
+    Ok(Snapshots {
+        times: file.times.clone(),
+        color: file.color.unwrap_or(SnapshotColor::Pressure),
+        size: (size[0], size[1]),
+        range,
+    })
+}
+
 /// The largest effective radius accepted \[l0\].
 pub const MAX_RADIUS: f64 = 10.0;
 
@@ -818,6 +870,7 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         },
         checkpoint_interval,
         checkpoint_keep,
+        snapshots: file.output.snapshots.as_ref().map(snapshots).transpose()?,
         tanks,
         source: String::new(),
         folder: folder.to_owned(),

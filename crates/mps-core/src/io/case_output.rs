@@ -1,13 +1,13 @@
 //! Everything a run of a case writes, as one [`Observer`]: frames, CSV series and checkpoints in a
 //! claimed folder; and the continuation of such a run from its newest checkpoint.
 
-use super::{Claim, FrameOutput, FrameWriter, OutputFolder};
+use super::{Claim, FrameOutput, FrameWriter, OutputFolder, SnapshotOutput};
 use crate::case::Case;
 use crate::checkpoint::{self, Checkpoint, OutputState};
 use crate::error::RunError;
-use crate::series::{SeriesKind, SeriesOutput};
 use crate::run::{Observer, StopReason};
 use crate::scheme::StepReport;
+use crate::series::{SeriesKind, SeriesOutput};
 use crate::simulation::Simulation;
 use std::path::Path;
 use std::time::Instant;
@@ -22,6 +22,8 @@ pub struct CaseOutput {
     pub frames: FrameOutput,
     /// The CSV series the case asks for.
     pub series: Vec<SeriesOutput>,
+    /// The snapshots, if the case asks for them.
+    pub snapshots: Option<SnapshotOutput>,
     /// The claimed folder (its lock lasts as long as the output).
     pub folder: OutputFolder,
     case: Case,
@@ -47,6 +49,11 @@ impl CaseOutput {
         Ok(CaseOutput {
             frames: FrameOutput::new(writer, case.output_interval),
             series,
+            snapshots: case
+                .snapshots
+                .clone()
+                .map(|s| SnapshotOutput::new(folder, case, s, 0.0))
+                .transpose()?,
             folder: claimed,
             case: case.clone(),
             last_checkpoint: None,
@@ -109,6 +116,11 @@ impl CaseOutput {
         let output = CaseOutput {
             frames: FrameOutput::resume(writer, case.output_interval, saved.output.last_frame_step),
             series,
+            snapshots: case
+                .snapshots
+                .clone()
+                .map(|s| SnapshotOutput::new(folder, case, s, saved.time))
+                .transpose()?,
             folder: claimed,
             case: case.clone(),
             last_checkpoint: Some(step),
@@ -168,12 +180,18 @@ impl<const D: usize> Observer<D> for CaseOutput {
         for s in &mut self.series {
             Observer::<D>::start(s, sim)?;
         }
+        if let Some(s) = self.snapshots.as_mut() {
+            Observer::<D>::start(s, sim)?;
+        }
         Ok(())
     }
 
     fn after_step(&mut self, sim: &Simulation<D>, report: &StepReport) -> Result<(), RunError> {
         self.frames.after_step(sim, report)?;
         for s in &mut self.series {
+            s.after_step(sim, report)?;
+        }
+        if let Some(s) = self.snapshots.as_mut() {
             s.after_step(sim, report)?;
         }
         if sim.step_count() % self.case.checkpoint_interval == 0 {

@@ -6,6 +6,7 @@ mod case_output;
 mod folder;
 mod pvd;
 mod read;
+mod snapshot;
 mod summary;
 mod vtu;
 
@@ -13,6 +14,7 @@ pub use case_output::CaseOutput;
 pub use folder::{Claim, OutputFolder, MANIFEST};
 pub use pvd::Series;
 pub use read::{read_series, read_vtu, FrameArray, ReadError};
+pub use snapshot::{default_range, draw, snapshot_path, SnapshotColor, SnapshotOutput, Snapshots};
 pub use summary::RunRecord;
 pub use vtu::write_vtu;
 
