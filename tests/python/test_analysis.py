@@ -128,6 +128,13 @@ def test_measures_are_the_cores():
     assert 0 < later["density_error_mean"] <= later["density_error_max"]
 
 
+def test_measures_of_a_frame_equal_those_of_the_simulation(tmp_path):
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace({"output.folder": str(tmp_path), "time.end": 0.1})
+    sim = mps.Simulation(case, threads=1)
+    sim.run(output=True)
+    assert mps.read_output(tmp_path)[-1].measures(case) == sim.measures()
+
+
 def test_snapshots_and_animations_are_pictures_of_the_flow(tmp_path):
     plot = pytest.importorskip("mps.plot")
     from PIL import Image

@@ -148,7 +148,15 @@ impl FlowMeasures {
         sim: &crate::Simulation<D>,
         tank: Option<&crate::case::Tank>,
     ) -> Self {
-        let (s, p) = (sim.particles(), sim.parameters());
+        FlowMeasures::of_state(sim.particles(), sim.parameters(), tank)
+    }
+
+    /// The measures of a state `s` (a frame read back, say) of a simulation with `parameters`.
+    pub fn of_state<const D: usize>(
+        s: &Particles<D>,
+        p: &crate::scheme::SchemeParameters<D>,
+        tank: Option<&crate::case::Tank>,
+    ) -> Self {
         let l0 = p.spacing;
         let rows = tank.map(|t| t.inner_wall_rows(l0));
         let (front, column_height) = match rows {

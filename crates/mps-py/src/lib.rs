@@ -20,5 +20,6 @@ fn _mps(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<operators::PyOperators>()?;
     m.add_function(wrap_pyfunction!(output::read_pvd, m)?)?;
     m.add_function(wrap_pyfunction!(output::read_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(output::frame_measures, m)?)?;
     Ok(())
 }

@@ -1,9 +1,13 @@
 //! Reading a run's output files through the core (`mps_core::io::read_series`, `read_vtu`); the
 //! pure-Python `mps.read_output` builds on these.
 
+use crate::case::PyCase;
+use crate::operators::vectors_of;
 use mps_core::io::{read_series, read_vtu, ReadError};
-use numpy::{PyArray1, PyArrayMethods};
-use pyo3::exceptions::PyOSError;
+use mps_core::measures::FlowMeasures;
+use mps_core::{with_simulation, DynSimulation, ParticleKind, Particles};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
@@ -34,4 +38,70 @@ pub(crate) fn read_frame<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<
         }
     }
     Ok(out)
+}
+
+/// The core's flow measures (`mps_core::measures::FlowMeasures`) of a frame of a run of `case`:
+/// its positions and velocities float64 (N, D), kind codes int8, number density float64 and
+/// surface flags bool (N,).
+#[pyfunction]
+pub(crate) fn frame_measures<'py>(
+    py: Python<'py>,
+    case: &PyCase,
+    positions: PyReadonlyArray2<'_, f64>,
+    velocities: PyReadonlyArray2<'_, f64>,
+    kind: PyReadonlyArray1<'_, i8>,
+    number_density: PyReadonlyArray1<'_, f64>,
+    surface: PyReadonlyArray1<'_, bool>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let case = &case.inner;
+    let sim = DynSimulation::from_case(case);
+    let n = with_simulation!(&sim, s => s.particles().len());
+    let kinds = kind
+        .as_array()
+        .iter()
+        .map(|&c| {
+            ParticleKind::from_code(i32::from(c))
+                .ok_or_else(|| PyValueError::new_err(format!("kind: unknown code {c}")))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let scalars = |name: &str, len: usize| -> PyResult<()> {
+        if len == n {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!(
+                "{name}: expected shape ({n},), got ({len},)"
+            )))
+        }
+    };
+    scalars("kind", kinds.len())?;
+    scalars("number_density", number_density.len())?;
+    scalars("surface", surface.len())?;
+    let m = with_simulation!(&sim, s => {
+        let state = Particles {
+            position: vectors_of(&positions, Some(n), "positions")?,
+            velocity: vectors_of(&velocities, Some(n), "velocities")?,
+            pressure: vec![0.0; n],
+            number_density: number_density.as_array().to_vec(),
+            kind: kinds,
+            surface: surface.as_array().to_vec(),
+        };
+        FlowMeasures::of_state(&state, s.parameters(), case.tanks.first())
+    });
+    measures_dict(py, &m)
+}
+
+/// A `FlowMeasures` as a dict.
+pub(crate) fn measures_dict<'py>(
+    py: Python<'py>,
+    m: &FlowMeasures,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("front", m.front)?;
+    d.set_item("column_height", m.column_height)?;
+    d.set_item("kinetic_energy", m.kinetic_energy)?;
+    d.set_item("mechanical_energy", m.mechanical_energy)?;
+    d.set_item("max_speed", m.max_speed)?;
+    d.set_item("density_error_mean", m.density_error.mean)?;
+    d.set_item("density_error_max", m.density_error.max)?;
+    Ok(d)
 }

@@ -3,6 +3,7 @@
 use crate::case::PyCase;
 use crate::errors::run_error;
 use crate::operators::{array_of, vectors_of};
+use crate::output::measures_dict;
 use crate::progress::Progress;
 use mps_core::case::Case;
 use mps_core::checkpoint::{Checkpoint, OutputState};
@@ -360,15 +361,7 @@ impl PySimulation {
     /// `density_error_mean` / `density_error_max` (|n* − n⁰|/n⁰ over inner fluid).
     fn measures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = with_simulation!(&self.inner, s => FlowMeasures::of(s, self.case.tanks.first()));
-        let d = PyDict::new(py);
-        d.set_item("front", m.front)?;
-        d.set_item("column_height", m.column_height)?;
-        d.set_item("kinetic_energy", m.kinetic_energy)?;
-        d.set_item("mechanical_energy", m.mechanical_energy)?;
-        d.set_item("max_speed", m.max_speed)?;
-        d.set_item("density_error_mean", m.density_error.mean)?;
-        d.set_item("density_error_max", m.density_error.max)?;
-        Ok(d)
+        measures_dict(py, &m)
     }
 
     /// Velocities [m/s], float64 (N, D), a copy.

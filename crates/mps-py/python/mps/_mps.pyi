@@ -1,12 +1,13 @@
 """Type stubs of the compiled module `mps._mps` (the Rust core's adapter)."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any, Callable, Dict, List, Literal, Optional, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Case", "CaseError", "MpsError", "Operators", "RunError", "Simulation", "__version__", "read_frame", "read_pvd"]
+__all__ = ["Case", "CaseError", "MpsError", "Operators", "RunError", "Simulation", "__version__", "frame_measures", "read_frame", "read_pvd"]
 
 __version__: str
 
@@ -130,5 +131,13 @@ class Operators:
     def divergence(self, field: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
     def laplacian(self, field: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 
-def read_pvd(path: Union[str, PathLike[str]]) -> List[Tuple[float, str]]: ...
+def read_pvd(path: Union[str, PathLike[str]]) -> List[Tuple[float, Path]]: ...
 def read_frame(path: Union[str, PathLike[str]]) -> Dict[str, npt.NDArray[np.float64]]: ...
+def frame_measures(
+    case: Case,
+    positions: npt.NDArray[np.float64],
+    velocities: npt.NDArray[np.float64],
+    kind: npt.NDArray[np.int8],
+    number_density: npt.NDArray[np.float64],
+    surface: npt.NDArray[np.bool_],
+) -> Dict[str, float]: ...

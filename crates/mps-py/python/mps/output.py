@@ -10,7 +10,7 @@ from typing import Dict, Iterator, List, Optional, Sequence, Tuple, Union, overl
 import numpy as np
 import numpy.typing as npt
 
-from ._mps import read_frame, read_pvd
+from ._mps import Case, frame_measures, read_frame, read_pvd
 
 __all__ = ["Frame", "Output", "read_output"]
 
@@ -47,6 +47,20 @@ class Frame:
     @property
     def positions(self) -> npt.NDArray[np.float64]:
         return self.arrays["position"]
+
+    def measures(self, case: Case) -> Dict[str, float]:
+        """The core's flow measures of this frame of a run of `case`, as `Simulation.measures()`
+        gives them (the frame needs the velocity, kind, number_density and surface fields)."""
+        return dict(
+            frame_measures(
+                case,
+                self.positions,
+                self.arrays["velocity"],
+                self.arrays["kind"],
+                self.arrays["number_density"],
+                self.arrays["surface"],
+            )
+        )
 
     def __repr__(self) -> str:
         return f"Frame(time={self.time}, path={str(self.path)!r}, arrays={sorted(self.arrays)})"
