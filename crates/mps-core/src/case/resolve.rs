@@ -400,6 +400,18 @@ fn column_name(key: String, name: &str) -> Result<(), CaseError> {
     Ok(())
 }
 
+/// The tank a probe or gauge names (`key`; default the first).
+fn tank_at<'t>(
+    tanks: &'t [Tank],
+    index: Option<usize>,
+    key: String,
+) -> Result<&'t Tank, CaseError> {
+    let index = index.unwrap_or(0);
+    tanks
+        .get(index)
+        .ok_or_else(|| CaseError::invalid(key, index, format!("there are {} tanks", tanks.len())))
+}
+
 fn gauges(
     file: &ProbesFile,
     dimension: usize,
@@ -435,14 +447,7 @@ fn gauges(
             }
             (None, _) => None,
         };
-        let index = g.tank.unwrap_or(0);
-        let tank = tanks.get(index).ok_or_else(|| {
-            CaseError::invalid(
-                key("tank"),
-                index,
-                format!("there are {} tanks", tanks.len()),
-            )
-        })?;
+        let tank = tank_at(tanks, g.tank, key("tank"))?;
         gauges.push(WaveGauge {
             name: g.name.clone(),
             x: g.x,
@@ -473,14 +478,7 @@ fn probes(
         let point = match (&p.point, &p.wall) {
             (Some(point), None) => vector(&key("point"), point.clone(), dimension)?,
             (None, Some(wall)) => {
-                let index = p.tank.unwrap_or(0);
-                let tank = tanks.get(index).ok_or_else(|| {
-                    CaseError::invalid(
-                        key("tank"),
-                        index,
-                        format!("there are {} tanks", tanks.len()),
-                    )
-                })?;
+                let tank = tank_at(tanks, p.tank, key("tank"))?;
                 let axis = match wall.as_str() {
                     "x_min" | "x_max" => 0,
                     "z_min" | "z_max" if dimension == 3 => 2,

@@ -1,7 +1,7 @@
 //! VTK XML UnstructuredGrid (`.vtu`) with one vertex cell per particle.
 //!
 //! Every array is Float64 in ASCII with Rust's shortest round-trip formatting, so values read back
-//! bit for bit (`vtu_values_round_trip_exactly`). 2D points get z = 0.
+//! bit for bit (`io::read::tests::written_frames_and_series_read_back_bitwise`). 2D points get z = 0.
 
 use crate::case::Field;
 use crate::particles::Particles;
@@ -85,41 +85,4 @@ pub fn write_vtu<const D: usize>(
     let tmp = path.with_extension("vtu.tmp");
     std::fs::File::create(&tmp)?.write_all(s.as_bytes())?;
     std::fs::rename(tmp, path)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::particles::{ParticleKind, Vector};
-
-    #[test]
-    fn vtu_values_round_trip_exactly() {
-        let mut p = Particles::<2>::new(
-            vec![
-                Vector::<2>::new(0.1 + 0.2, -1.0 / 3.0),
-                Vector::<2>::new(1e-300, 7.0),
-            ],
-            vec![ParticleKind::Fluid, ParticleKind::Wall],
-        );
-        p.pressure = vec![std::f64::consts::PI * 1e5, 0.0];
-        let path =
-            std::env::temp_dir().join(format!("mps_vtu_roundtrip_{}.vtu", std::process::id()));
-        write_vtu(&path, &p, &Field::ALL).unwrap();
-        let text = std::fs::read_to_string(&path).unwrap();
-        std::fs::remove_file(&path).unwrap();
-        let values = |name: &str| -> Vec<f64> {
-            let start = text.find(&format!("Name=\"{name}\"")).unwrap();
-            let body = &text[start..];
-            let body = &body[body.find('>').unwrap() + 1..body.find("</DataArray>").unwrap()];
-            body.split_whitespace()
-                .map(|v| v.parse().unwrap())
-                .collect()
-        };
-        assert_eq!(
-            values("position"),
-            vec![0.1 + 0.2, -1.0 / 3.0, 0.0, 1e-300, 7.0, 0.0]
-        );
-        assert_eq!(values("pressure"), p.pressure);
-        assert_eq!(values("kind"), vec![0.0, 2.0]);
-    }
 }
