@@ -217,7 +217,10 @@ def test_the_gil_is_released_while_running():
 def test_sigint_stops_between_steps_with_keyboard_interrupt():
     script = textwrap.dedent(
         f"""
-        import sys, numpy as np, mps
+        import signal, sys, numpy as np, mps
+        # Python keeps SIGINT ignored when it starts with it ignored (a job started in the
+        # background by a non-interactive shell): restore the default, KeyboardInterrupt.
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         sim = mps.Simulation(mps.Case.from_toml({str(case_path('dam_break_2d.toml'))!r}), threads=1)
         print("ready", flush=True)
         try:
