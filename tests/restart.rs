@@ -53,20 +53,22 @@ fn continued_is_uninterrupted<const D: usize>(case: &Case, before: u64, after: u
 
 /// Every scheme option set and every solver, on `case` in `D` dimensions.
 fn every_option_continues_bitwise<const D: usize>(case: &Case, before: u64, after: u64) {
-    for (name, scheme) in SchemeOptions::option_sets() {
-        let mut c = case.clone();
-        c.scheme = scheme;
-        assert!(
-            continued_is_uninterrupted::<D>(&c, before, after),
-            "{D}D option set {name}: the continued run differs"
-        );
-    }
-    for (name, solver) in Solver::variants() {
+    let schemes = SchemeOptions::option_sets()
+        .into_iter()
+        .map(|(name, scheme)| {
+            let mut c = case.clone();
+            c.scheme = scheme;
+            (format!("option set {name}"), c)
+        });
+    let solvers = Solver::variants().into_iter().map(|(name, solver)| {
         let mut c = case.clone();
         c.solver = solver;
+        (format!("solver {name}"), c)
+    });
+    for (variant, c) in schemes.chain(solvers) {
         assert!(
             continued_is_uninterrupted::<D>(&c, before, after),
-            "{D}D solver {name}: the continued run differs"
+            "{D}D {variant}: the continued run differs"
         );
     }
 }

@@ -138,16 +138,14 @@ impl SeriesOutput {
         let header = kind.header();
         file.write_all(header.as_bytes()).map_err(io)?;
         file.flush().map_err(io)?;
-        Ok(SeriesOutput {
-            interval: case.probe_interval.max(1),
-            spacing: case.spacing,
+        Ok(SeriesOutput::open(
+            case,
             kind,
             path,
             file,
-            bytes: header.len() as u64,
-            resumed: false,
-            stage_seconds: 0.0,
-        })
+            header.len() as u64,
+            false,
+        ))
     }
 
     /// Continues the file of a checkpointed run: cut back to its first `bytes` bytes (its length
@@ -177,16 +175,28 @@ impl SeriesOutput {
             });
         }
         file.set_len(bytes).map_err(io)?;
-        Ok(SeriesOutput {
+        let file = std::io::BufWriter::new(file);
+        Ok(SeriesOutput::open(case, kind, path, file, bytes, true))
+    }
+
+    fn open(
+        case: &Case,
+        kind: SeriesKind,
+        path: PathBuf,
+        file: std::io::BufWriter<std::fs::File>,
+        bytes: u64,
+        resumed: bool,
+    ) -> Self {
+        SeriesOutput {
             interval: case.probe_interval.max(1),
             spacing: case.spacing,
             kind,
             path,
-            file: std::io::BufWriter::new(file),
+            file,
             bytes,
-            resumed: true,
+            resumed,
             stage_seconds: 0.0,
-        })
+        }
     }
 
     /// The file's path.

@@ -52,7 +52,7 @@ impl CaseOutput {
             snapshots: case
                 .snapshots
                 .clone()
-                .map(|s| SnapshotOutput::new(folder, case, s, 0.0))
+                .map(|s| SnapshotOutput::new(folder, case, s, None))
                 .transpose()?,
             folder: claimed,
             case: case.clone(),
@@ -119,7 +119,7 @@ impl CaseOutput {
             snapshots: case
                 .snapshots
                 .clone()
-                .map(|s| SnapshotOutput::new(folder, case, s, saved.time))
+                .map(|s| SnapshotOutput::new(folder, case, s, Some(saved.time)))
                 .transpose()?,
             folder: claimed,
             case: case.clone(),

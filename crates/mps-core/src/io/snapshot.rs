@@ -256,20 +256,22 @@ pub struct SnapshotOutput {
 }
 
 impl SnapshotOutput {
-    /// The snapshots of `case` into `folder`, starting at the first listed time after `time`
-    /// (0 for a new run; a continued run first removes the snapshots of later listed times).
+    /// The snapshots of `case` into `folder`: all of them for a new run, and for a run continued
+    /// from a checkpoint at `resumed_at` those of the listed times after it (earlier ones were
+    /// written); the files of those times are removed first.
     pub fn new(
         folder: &Path,
         case: &Case,
         snapshots: Snapshots,
-        time: f64,
+        resumed_at: Option<f64>,
     ) -> Result<Self, RunError> {
-        let next = snapshots
-            .times
-            .iter()
-            .filter(|&&t| t <= time * (1.0 + 1e-12))
-            .count();
-        let next = if time == 0.0 { 0 } else { next };
+        let next = resumed_at.map_or(0, |time| {
+            snapshots
+                .times
+                .iter()
+                .filter(|&&t| t <= time * (1.0 + 1e-12))
+                .count()
+        });
         for &t in &snapshots.times[next..] {
             let path = snapshot_path(folder, &case.name, t);
             if path.exists() {
