@@ -90,9 +90,9 @@ fn still_water(name: &str, settled: f64, end: f64) {
         "{d}D gauge {surface} m against the depth {depth} m"
     );
     let rho_g = case.density() * 9.8;
-    // The target is 5 %; measured (docs/validation.md §8) the probes read 2–9 % (2D) and 4–13 %
+    // The target is 5 %; measured (docs/validation.md §8) the probes read 7–9 % (2D) and 3–10 %
     // (3D) below ρ g (H − y), so the guard is the measured figure plus a margin of 2 points.
-    let tolerance = if d == 2 { 0.11 } else { 0.15 };
+    let tolerance = if d == 2 { 0.11 } else { 0.12 };
     for (column, height) in [(2, 0.75 * depth), (3, 0.25 * depth), (4, 0.0)] {
         let expected = rho_g * (depth - height);
         let read = mean(&rows, column);

@@ -247,9 +247,9 @@ fn enclosed_surface(scheme: SchemeOptions) -> [f64; 2] {
 fn sector_surface_test_keeps_surrounded_particles_off_the_free_surface() {
     let sets = SchemeOptions::option_sets();
     let set = |name: &str| sets.iter().find(|s| s.0 == name).unwrap().1;
-    let beta = enclosed_surface(set("default"));
+    let beta = enclosed_surface(set("default_number_density"));
     let distribution = enclosed_surface(set("default_distribution"));
-    let sectors = enclosed_surface(set("default_sectors"));
+    let sectors = enclosed_surface(SchemeOptions::DEFAULT);
     eprintln!(
         "thesis case, surrounded fluid particles flagged surface at 0.4 / 0.8 s: β test {:.2} / {:.2} %, \
          distribution test {:.2} / {:.2} %, sectors {:.2} / {:.2} %",

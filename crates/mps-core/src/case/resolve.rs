@@ -77,10 +77,18 @@ impl SchemeOptions {
 
     /// The default scheme: `legacy` plus the options that hold still water still and bring the
     /// wall-pressure noise down (`docs/method.md`, measured in `docs/validation.md`): the
-    /// variational pressure gradient over a number-density radius of 3.1 l0 and a weakly
+    /// variational pressure gradient over a number-density radius of 3.1 l0, a weakly
     /// compressible pressure equation (α = 5·10⁻⁷ 1/Pa: with the book's γ = 0.2 a sound speed
-    /// `sqrt(γ/(ρα))` = 20 m/s).
+    /// `sqrt(γ/(ρα))` = 20 m/s) and the sector surface test ([`SurfaceDetection::Sectors`]),
+    /// which keeps particles surrounded by fluid off the free surface.
     pub const DEFAULT: SchemeOptions = SchemeOptions {
+        surface_detection: SurfaceDetection::Sectors,
+        ..SchemeOptions::DEFAULT_NUMBER_DENSITY
+    };
+
+    /// The default with the β test alone deciding the free surface (the default before the sector
+    /// test joined it; the `default_number_density` option set).
+    const DEFAULT_NUMBER_DENSITY: SchemeOptions = SchemeOptions {
         radius_number_density: 3.1,
         compressibility: 5.0e-7,
         pressure_gradient: PressureGradient::Variational,
@@ -138,16 +146,13 @@ impl SchemeOptions {
                 },
             ),
             (
+                "default_number_density",
+                SchemeOptions::DEFAULT_NUMBER_DENSITY,
+            ),
+            (
                 "default_distribution",
                 SchemeOptions {
                     surface_detection: SurfaceDetection::Distribution { threshold: 1.0 },
-                    ..SchemeOptions::DEFAULT
-                },
-            ),
-            (
-                "default_sectors",
-                SchemeOptions {
-                    surface_detection: SurfaceDetection::Sectors,
                     ..SchemeOptions::DEFAULT
                 },
             ),
@@ -177,13 +182,6 @@ impl SchemeOptions {
                 "default_mixed_shifting",
                 SchemeOptions {
                     shifting: Shifting::Xu { coefficient: 0.04 },
-                    ..default_mixed
-                },
-            ),
-            (
-                "default_mixed_sectors",
-                SchemeOptions {
-                    surface_detection: SurfaceDetection::Sectors,
                     ..default_mixed
                 },
             ),
