@@ -26,7 +26,9 @@ impl std::fmt::Debug for WorkStack {
 }
 
 impl WorkStack {
-    /// A stack of at least `req`.
+    /// A stack of at least `req`. A stack that must grow is allocated a quarter larger than
+    /// `req`, so that a system whose size creeps up from step to step does not reallocate at
+    /// every new maximum.
     pub fn get(&mut self, req: StackReq) -> &mut MemStack {
         let grow = match &self.0 {
             Some((have, _)) => {
@@ -35,6 +37,8 @@ impl WorkStack {
             None => true,
         };
         if grow {
+            let size = req.size_bytes();
+            let req = StackReq::new_aligned::<u8>(size + size / 4, req.align_bytes());
             self.0 = Some((req, MemBuffer::new(req)));
         }
         MemStack::new(&mut self.0.as_mut().expect("allocated above").1)
