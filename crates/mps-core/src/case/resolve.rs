@@ -86,8 +86,8 @@ impl SchemeOptions {
         ..SchemeOptions::DEFAULT_NUMBER_DENSITY
     };
 
-    /// The default with the β test alone deciding the free surface (the default before the sector
-    /// test joined it; the `default_number_density` option set).
+    /// The default's options with the β test alone deciding the free surface (the
+    /// `default_number_density` option set).
     const DEFAULT_NUMBER_DENSITY: SchemeOptions = SchemeOptions {
         radius_number_density: 3.1,
         compressibility: 5.0e-7,
