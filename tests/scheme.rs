@@ -259,8 +259,8 @@ fn assert_hydrostatic_pressure(dimension: usize, result: (f64, f64, f64, f64)) -
 }
 
 /// The default scheme (variational gradient, number-density radius 3.1 l0, weakly compressible
-/// pressure equation; the shipped `cases/hydrostatic_2d.toml` and `_3d.toml` state these options
-/// explicitly) holds still water: after settling, the bottom-row pressure within 5 % of ρgh and
+/// pressure equation, sector surface test; the shipped `cases/hydrostatic_2d.toml` and `_3d.toml`
+/// state the first three explicitly) holds still water: after settling, the bottom-row pressure within 5 % of ρgh and
 /// the fluid slower than 0.05·sqrt(g·H) (docs/validation.md).
 fn assert_still_water(dimension: usize, result: (f64, f64, f64, f64)) {
     let (max_speed, limit) = assert_hydrostatic_pressure(dimension, result);
