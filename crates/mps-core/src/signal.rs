@@ -36,21 +36,70 @@ pub fn bin_average(times: &[f64], values: &[f64], width: f64) -> (Vec<f64>, Vec<
     (centres, means)
 }
 
-/// The fluctuation of the signal over `window` (see the module doc); NaN with no complete bin.
-pub fn fluctuation(times: &[f64], values: &[f64], width: f64, window: (f64, f64)) -> f64 {
+/// The residuals behind [`fluctuation`]: `(bin centre, bin mean − centred 11-bin mean)` for the
+/// complete bins whose centre lies in `window`, in time order.
+pub fn fluctuation_residuals(
+    times: &[f64],
+    values: &[f64],
+    width: f64,
+    window: (f64, f64),
+) -> Vec<(f64, f64)> {
     let (centres, means) = bin_average(times, values, width);
     let h = MOVING_MEAN_HALF_WIDTH;
-    let residuals: Vec<f64> = (h..means.len().saturating_sub(h))
+    (h..means.len().saturating_sub(h))
         .filter(|&k| centres[k] >= window.0 && centres[k] <= window.1)
         .filter_map(|k| {
             let around = &means[k - h..=k + h];
-            around
-                .iter()
-                .all(|m| m.is_finite())
-                .then(|| means[k] - around.iter().sum::<f64>() / around.len() as f64)
+            around.iter().all(|m| m.is_finite()).then(|| {
+                let mean = around.iter().sum::<f64>() / around.len() as f64;
+                (centres[k], means[k] - mean)
+            })
         })
+        .collect()
+}
+
+/// The fluctuation of the signal over `window` (see the module doc); NaN with no complete bin.
+pub fn fluctuation(times: &[f64], values: &[f64], width: f64, window: (f64, f64)) -> f64 {
+    let residuals: Vec<f64> = fluctuation_residuals(times, values, width, window)
+        .iter()
+        .map(|&(_, r)| r)
         .collect();
     standard_deviation(&residuals)
+}
+
+/// How the variance of a series `(t, x)` sampled every `width` splits over frequency `bands`
+/// \[Hz, with `t` in s\]: for each band `[f_lo, f_hi)` the share of `Σ (x − x̄)²` carried by the
+/// discrete Fourier components `f_m = m/(N·width)`, `0 < f_m ≤ 1/(2·width)`, in it (Parseval; the
+/// shares of bands covering every frequency sum to 1). Samples are taken at their own times, so
+/// a gap in the series only blurs the spectrum. Empty input gives NaN shares.
+pub fn band_shares(series: &[(f64, f64)], width: f64, bands: &[(f64, f64)]) -> Vec<f64> {
+    let n = series.len();
+    let mean = series.iter().map(|s| s.1).sum::<f64>() / n as f64;
+    let power: Vec<(f64, f64)> = (1..=n / 2)
+        .map(|m| {
+            let f = m as f64 / (n as f64 * width);
+            let (mut re, mut im) = (0.0, 0.0);
+            for &(t, x) in series {
+                let phase = std::f64::consts::TAU * f * t;
+                re += (x - mean) * phase.cos();
+                im -= (x - mean) * phase.sin();
+            }
+            // One-sided: every component but the Nyquist one stands for itself and its mirror.
+            let weight = if 2 * m == n { 1.0 } else { 2.0 };
+            (f, weight * (re * re + im * im))
+        })
+        .collect();
+    let total: f64 = power.iter().map(|p| p.1).sum();
+    bands
+        .iter()
+        .map(|&(lo, hi)| {
+            let inside: f64 = (power.iter())
+                .filter(|p| p.0 >= lo && p.0 < hi)
+                .map(|p| p.1)
+                .sum();
+            inside / total
+        })
+        .collect()
 }
 
 /// Population standard deviation (NaN when empty).
@@ -126,6 +175,33 @@ mod tests {
         assert!((f - 12.0 / 11.0).abs() < 1e-9, "{f}");
         // NaN samples are skipped; a window with no data gives NaN.
         assert!(fluctuation(&times, &vec![f64::NAN; times.len()], 1e-3, (0.1, 1.9)).is_nan());
+    }
+
+    #[test]
+    fn band_shares_put_a_tone_in_its_band() {
+        // 0.8 of the variance at 50 Hz, 0.2 at 200 Hz, sampled every 1 ms over 1 s.
+        let series: Vec<(f64, f64)> = (0..1000)
+            .map(|k| {
+                let t = k as f64 * 1e-3;
+                let tone = |f: f64, a: f64| a * (std::f64::consts::TAU * f * t).sin();
+                (
+                    t,
+                    1.0 + tone(50.0, 0.8f64.sqrt()) + tone(200.0, 0.2f64.sqrt()),
+                )
+            })
+            .collect();
+        let shares = band_shares(&series, 1e-3, &[(0.0, 30.0), (30.0, 100.0), (100.0, 501.0)]);
+        assert!(shares[0].abs() < 1e-12, "{shares:?}");
+        assert!((shares[1] - 0.8).abs() < 1e-12, "{shares:?}");
+        assert!((shares[2] - 0.2).abs() < 1e-12, "{shares:?}");
+        // The residuals behind the fluctuation are those of the measure itself.
+        let (times, values): (Vec<f64>, Vec<f64>) = series.iter().copied().unzip();
+        let residuals = fluctuation_residuals(&times, &values, 1e-3, (0.1, 0.9));
+        let r: Vec<f64> = residuals.iter().map(|r| r.1).collect();
+        assert_eq!(
+            standard_deviation(&r),
+            fluctuation(&times, &values, 1e-3, (0.1, 0.9))
+        );
     }
 
     #[test]
