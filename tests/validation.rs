@@ -5,19 +5,22 @@
 //! from the inner wall row (see `mps_core::measures`). The targets are a shifted front error
 //! (+0.175, the experiment's release delay) ≤ 3 %, raw ≤ 10 %, not growing with a/l0, height
 //! ≤ 5 %. The default meets the height target and misses the front targets: their guards are the
-//! figures measured (`docs/validation.md` §4) plus 1 percentage point.
+//! figures measured (`docs/validation.md` §4) plus 1 percentage point. The option set
+//! `default_viscous` (the default with Monaghan's artificial viscosity) meets them at a/l0 = 10 and
+//! 20: its test asserts the targets themselves.
 
 mod common;
 
+use mps_core::case::SchemeOptions;
 use mps_core::martin_moyce::{end_time, Curves, Errors, WIDTH as A};
 use mps_core::Simulation;
 
 /// Percentage points added to a measured figure to make its guard.
 const MARGIN: f64 = 1.0;
 
-/// The shipped case at `a/l0 = ratio`, run to [`end_time`]: the errors of its front and column
-/// height.
-fn errors(ratio: f64) -> Errors {
+/// The shipped case with `scheme` at `a/l0 = ratio`, run to [`end_time`]: the errors of its front
+/// and column height.
+fn errors(scheme: &SchemeOptions, ratio: f64) -> Errors {
     let case = common::with(
         &common::shipped_case("martin_moyce_2d.toml"),
         &[
@@ -25,6 +28,7 @@ fn errors(ratio: f64) -> Errors {
             ("time.end", end_time(9.8).into()),
         ],
     );
+    let case = common::with_scheme(&case, scheme);
     let mut curves = Curves::new(&case);
     let mut sim = Simulation::<2>::from_case(&case);
     while !sim.finished() {
@@ -53,7 +57,8 @@ fn errors(ratio: f64) -> Errors {
 /// the margin (the target is no growth).
 #[test]
 fn martin_moyce_with_the_default_at_a_over_l0_10_and_20() {
-    let (coarse, fine) = (errors(10.0), errors(20.0));
+    let default = SchemeOptions::DEFAULT;
+    let (coarse, fine) = (errors(&default, 10.0), errors(&default, 20.0));
     for (ratio, e, raw, shifted) in [(10, &coarse, 11.26, 3.09), (20, &fine, 12.91, 4.73)] {
         assert!(
             e.height <= 5.0,
@@ -82,12 +87,39 @@ fn martin_moyce_with_the_default_at_a_over_l0_10_and_20() {
 #[test]
 #[ignore = "slow validation run: scripts/test.sh -- --ignored"]
 fn martin_moyce_with_the_default_at_a_over_l0_40() {
-    let e = errors(40.0);
+    let e = errors(&SchemeOptions::DEFAULT, 40.0);
     assert!(e.height <= 5.0, "height error {:.2} %", e.height);
     assert!(e.raw <= 12.93 + MARGIN, "raw front error {:.2} %", e.raw);
     assert!(
         e.shifted <= 4.84 + MARGIN,
         "shifted front error {:.2} %",
         e.shifted
+    );
+}
+
+/// `default_viscous` at a/l0 = 10 and 20: every front target of the finest run (shifted ≤ 3 %,
+/// raw ≤ 10 %, the shifted error not larger than at a/l0 = 10) and the height within 5 %.
+#[test]
+fn martin_moyce_with_the_artificial_viscosity_meets_the_front_targets() {
+    let scheme = SchemeOptions::option_set("default_viscous").expect("option set");
+    let (coarse, fine) = (errors(&scheme, 10.0), errors(&scheme, 20.0));
+    for (ratio, e) in [(10, &coarse), (20, &fine)] {
+        assert!(
+            e.height <= 5.0,
+            "a/l0 = {ratio}: height error {:.2} %",
+            e.height
+        );
+    }
+    assert!(fine.raw <= 10.0, "raw front error {:.2} %", fine.raw);
+    assert!(
+        fine.shifted <= 3.0,
+        "shifted front error {:.2} %",
+        fine.shifted
+    );
+    assert!(
+        fine.shifted <= coarse.shifted,
+        "the shifted front error grows from {:.2} % to {:.2} %",
+        coarse.shifted,
+        fine.shifted
     );
 }

@@ -327,13 +327,14 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     );
     let _ = writeln!(
         t,
-        "  surface threshold {} ({:?}, condition {:?}), compressibility {:e} 1/Pa, source {:?}, shifting {:?}",
+        "  surface threshold {} ({:?}, condition {:?}), compressibility {:e} 1/Pa, source {:?}, shifting {:?}, artificial viscosity {:?}",
         p.surface_threshold,
         p.surface_detection,
         p.surface_condition,
         p.compressibility,
         p.source,
-        p.shifting
+        p.shifting,
+        p.artificial_viscosity
     );
     let _ = writeln!(
         t,

@@ -14,6 +14,7 @@
 //! [`case`] turns a TOML case file into a validated [`case::Case`]; [`run`] is the run loop the
 //! command line and the Python package share; [`io`] writes ParaView files; [`checkpoint`] saves and restores a run.
 
+pub mod artificial_viscosity;
 pub mod case;
 pub mod checkpoint;
 pub mod collision;

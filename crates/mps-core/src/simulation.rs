@@ -127,6 +127,7 @@ impl<const D: usize> Simulation<D> {
             pressure_gradient: s.pressure_gradient,
             laplacian_model: s.laplacian,
             surface_condition: s.surface_condition,
+            artificial_viscosity: s.artificial_viscosity,
             solver: case.solver,
             walls: if s.wall_reflection {
                 crate::walls::Walls::new(&case.solids(), l0, s.collision_distance * l0)

@@ -158,6 +158,10 @@ impl PyCase {
         scheme.set_item("pressure_gradient", format!("{:?}", s.pressure_gradient))?;
         scheme.set_item("laplacian", format!("{:?}", s.laplacian))?;
         scheme.set_item("surface_condition", format!("{:?}", s.surface_condition))?;
+        scheme.set_item(
+            "artificial_viscosity",
+            format!("{:?}", s.artificial_viscosity),
+        )?;
         let d = PyDict::new(py);
         d.set_item("scheme", scheme)?;
         d.set_item("solver", format!("{:?}", c.solver()))?;

@@ -168,6 +168,8 @@ pub struct SchemeFile {
     pub laplacian: Option<crate::pressure::PressureLaplacian>,
     /// Pressure condition on free-surface particles (`"dirichlet"` or `"empty_space"`).
     pub surface_condition: Option<crate::free_surface::SurfaceCondition>,
+    /// Artificial viscosity (`{ kind = "none" }` or `{ kind = "monaghan", alpha, sound_speed }`).
+    pub artificial_viscosity: Option<crate::artificial_viscosity::ArtificialViscosity>,
 }
 
 /// `[scheme.radius]` in multiples of l0.

@@ -3,6 +3,7 @@
 use super::file::*;
 use super::geometry::{self, FluidBlock, FluidOverWall, Obstacle, Solids, Tank};
 use super::Case;
+use crate::artificial_viscosity::ArtificialViscosity;
 use crate::error::CaseError;
 use crate::free_surface::{SurfaceCondition, SurfaceDetection};
 use crate::io::{SnapshotColor, Snapshots};
@@ -47,6 +48,8 @@ pub struct SchemeOptions {
     pub laplacian: PressureLaplacian,
     /// Pressure condition on free-surface particles.
     pub surface_condition: SurfaceCondition,
+    /// Artificial viscosity of the explicit stage.
+    pub artificial_viscosity: ArtificialViscosity,
 }
 
 impl SchemeOptions {
@@ -67,6 +70,7 @@ impl SchemeOptions {
         pressure_gradient: PressureGradient::MinimumPressure,
         laplacian: PressureLaplacian::Standard,
         surface_condition: SurfaceCondition::Dirichlet,
+        artificial_viscosity: ArtificialViscosity::None,
     };
 
     /// The `legacy` scheme: the book's constants plus the named stabilisation: the weight bounded
@@ -124,6 +128,12 @@ impl SchemeOptions {
             source: SourceTerm::Mixed { relaxation: 0.01 },
             compressibility: 2.5e-8,
             ..SchemeOptions::DEFAULT
+        };
+        // Monaghan's α = 0.01 (the value of DualSPHysics's water cases) with the sound speed of the
+        // default's quasi-compressibility, sqrt(γ/(ρα)) = 20 m/s.
+        let monaghan = ArtificialViscosity::Monaghan {
+            alpha: 0.01,
+            sound_speed: 20.0,
         };
         vec![
             ("book", SchemeOptions::BOOK),
@@ -220,6 +230,20 @@ impl SchemeOptions {
                 "default_mixed_shifting",
                 SchemeOptions {
                     shifting: Shifting::Xu { coefficient: 0.04 },
+                    ..default_mixed
+                },
+            ),
+            (
+                "default_viscous",
+                SchemeOptions {
+                    artificial_viscosity: monaghan,
+                    ..SchemeOptions::DEFAULT
+                },
+            ),
+            (
+                "default_mixed_viscous",
+                SchemeOptions {
+                    artificial_viscosity: monaghan,
                     ..default_mixed
                 },
             ),
@@ -405,6 +429,19 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
     }
     if let Some(laplacian) = file.laplacian {
         s.laplacian = laplacian;
+    }
+    if let Some(viscosity) = file.artificial_viscosity {
+        if let ArtificialViscosity::Monaghan { alpha, sound_speed } = viscosity {
+            for (key, v) in [
+                ("scheme.artificial_viscosity.alpha", alpha),
+                ("scheme.artificial_viscosity.sound_speed", sound_speed),
+            ] {
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err(CaseError::invalid(key, v, "must be a positive number"));
+                }
+            }
+        }
+        s.artificial_viscosity = viscosity;
     }
     if let Some(condition) = file.surface_condition {
         s.surface_condition = condition;

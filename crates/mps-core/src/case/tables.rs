@@ -56,6 +56,10 @@ pub(super) fn scheme_table(options: &SchemeOptions, preset: Preset) -> Value {
         "surface_condition".into(),
         value(&options.surface_condition),
     );
+    table.insert(
+        "artificial_viscosity".into(),
+        value(&options.artificial_viscosity),
+    );
     Value::Table(table)
 }
 

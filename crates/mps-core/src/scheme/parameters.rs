@@ -46,6 +46,8 @@ pub struct SchemeParameters<const D: usize> {
     pub laplacian_model: PressureLaplacian,
     /// Pressure condition on free-surface particles.
     pub surface_condition: crate::free_surface::SurfaceCondition,
+    /// Artificial viscosity of the explicit stage.
+    pub artificial_viscosity: crate::artificial_viscosity::ArtificialViscosity,
     /// Pressure solver.
     pub solver: Solver,
     /// Reflecting wall planes and obstacle boxes (empty without wall reflection).

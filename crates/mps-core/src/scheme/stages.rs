@@ -1,6 +1,7 @@
 //! The stages of [`super::step`], one function each, in the book's formulation.
 
 use super::{SchemeParameters, Workspace};
+use crate::artificial_viscosity;
 use crate::collision;
 use crate::free_surface::{
     classify, connect_to_surface, keep_one_sided, keep_uncovered, PressureRole, SurfaceDetection,
@@ -50,7 +51,8 @@ pub(super) fn short_radius<const D: usize>(p: &SchemeParameters<D>) -> f64 {
 }
 
 /// Gravity plus viscosity `ν ⟨∇²u⟩` on fluid particles (the book's `calGravity`, `calViscosity`);
-/// every active neighbour counts, walls with velocity 0.
+/// every active neighbour counts, walls with velocity 0. Plus the artificial viscosity, if any
+/// ([`crate::artificial_viscosity`]).
 pub(super) fn explicit_acceleration<const D: usize>(
     p: &SchemeParameters<D>,
     s: &Particles<D>,
@@ -79,6 +81,17 @@ pub(super) fn explicit_acceleration<const D: usize>(
                 Vector::zeros()
             };
         });
+    artificial_viscosity::add_artificial_viscosity(
+        p.artificial_viscosity,
+        &s.position,
+        &s.velocity,
+        &s.kind,
+        &w.neighbours.list,
+        p.number_density,
+        r.variational,
+        p.density,
+        &mut w.acceleration,
+    );
 }
 
 /// Calls `f(i, r_i, u_i)` for every fluid particle, in parallel.

@@ -1,0 +1,251 @@
+//! Artificial viscosity: a damping of the relative motion of approaching particle pairs that acts
+//! per unit time, so that the acoustic modes of the quasi-compressible pressure equation are damped
+//! at a rate that does not depend on the time step (`docs/method.md`, `docs/validation.md` §7).
+//!
+//! Monaghan's (1992) viscous pair term `Π_ij = −α c μ_ij/ρ` for approaching pairs
+//! (`u_ij·r_ij < 0`, `u_ij = u_i − u_j`, `r_ij = r_i − r_j`), 0 otherwise, with
+//! `μ_ij = h u_ij·r_ij/(r_ij² + 0.01 h²)`, enters the SPH momentum equation beside the pressures,
+//! `−Σ_j m_j (p_i/ρ² + p_j/ρ² + Π_ij) ∇_i W_ij`. Here it enters the variational pressure gradient
+//! (`crate::pressure::variational`) the same way, as the pair pressure `q_ij = ρ² Π_ij =
+//! −α ρ c μ_ij` beside `p_i + p_j`:
+//!
+//! `a_i = (1/(ρ K)) Σ_j q_ij w′(r_ij) e_ij`,  `e_ij = (r_j − r_i)/r_ij`,
+//!
+//! over the fluid and wall neighbours within the number-density radius `r_e` (walls with velocity
+//! 0), with the number-density kernel, its lattice `K` and `h = r_e/2` (the SPH kernels' support is
+//! `2h`). `q_ij > 0` for an approaching pair, so the term pushes it apart; it vanishes for a rigid
+//! translation or rotation (`u_ij·r_ij = 0`) and between separating particles, and the pair terms
+//! are equal and opposite (linear momentum is conserved). The carrying over of the SPH term into
+//! the MPS variational gradient is this code's.
+//!
+//! # References
+//! Monaghan, J. J. (1992), Smoothed particle hydrodynamics, *Annu. Rev. Astron. Astrophys.* 30,
+//! 543–574 (the viscous term `Π_ij`, here without its quadratic `β μ²` part).
+
+use crate::neighbours::NeighbourList;
+use crate::operators::Kernel;
+use crate::particles::{ParticleKind, Vector};
+use rayon::prelude::*;
+
+/// Which artificial viscosity acts in the explicit stage.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ArtificialViscosity {
+    /// None (the book).
+    #[default]
+    None,
+    /// Monaghan's (1992) term of the module doc.
+    Monaghan {
+        /// α of `Π_ij = −α c μ_ij/ρ`.
+        alpha: f64,
+        /// The sound speed `c` \[m/s\].
+        sound_speed: f64,
+    },
+}
+
+/// Adds the artificial viscosity's acceleration of fluid particles to `out` (see the module doc).
+/// `kernel` is the number-density kernel, `k` its lattice `K`
+/// ([`crate::weight::ReferenceValues::variational`]); `neighbours` must cover the kernel's radius.
+#[allow(clippy::too_many_arguments)]
+pub fn add_artificial_viscosity<const D: usize>(
+    model: ArtificialViscosity,
+    position: &[Vector<D>],
+    velocity: &[Vector<D>],
+    kind: &[ParticleKind],
+    neighbours: &NeighbourList,
+    kernel: Kernel,
+    k: f64,
+    density: f64,
+    out: &mut [Vector<D>],
+) {
+    let ArtificialViscosity::Monaghan { alpha, sound_speed } = model else {
+        return;
+    };
+    let h = 0.5 * kernel.radius;
+    let (q_scale, eta2) = (alpha * density * sound_speed * h, 0.01 * h * h);
+    out.par_iter_mut().enumerate().for_each(|(i, a)| {
+        if kind[i] != ParticleKind::Fluid {
+            return;
+        }
+        let mut sum = Vector::<D>::zeros();
+        for &j in neighbours.of(i) {
+            let j = j as usize;
+            if !kind[j].has_pressure() {
+                continue;
+            }
+            let r_ij = position[j] - position[i];
+            let distance2 = r_ij.norm_squared();
+            let distance = distance2.sqrt();
+            if distance >= kernel.radius {
+                continue;
+            }
+            // With r_ij = r_j − r_i here, u_ij·(r_i − r_j) = (u_j − u_i)·r_ij.
+            let u_j = if kind[j] == ParticleKind::Fluid {
+                velocity[j]
+            } else {
+                Vector::zeros()
+            };
+            let approach = (u_j - velocity[i]).dot(&r_ij);
+            if approach >= 0.0 {
+                continue;
+            }
+            let q = -q_scale * approach / (distance2 + eta2);
+            sum += r_ij * (q * kernel.weight.derivative(distance, kernel.radius) / distance);
+        }
+        *a += sum / (density * k);
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::brute_force;
+    use crate::weight::WeightFunction;
+
+    const L0: f64 = 0.01;
+    const RHO: f64 = 1000.0;
+    const MODEL: ArtificialViscosity = ArtificialViscosity::Monaghan {
+        alpha: 0.01,
+        sound_speed: 20.0,
+    };
+
+    fn kernel() -> Kernel {
+        Kernel {
+            radius: 3.1 * L0,
+            weight: WeightFunction::Bounded {
+                min_distance: 0.5 * L0,
+            },
+        }
+    }
+
+    fn accelerate<const D: usize>(
+        position: &[Vector<D>],
+        velocity: &[Vector<D>],
+        kind: &[ParticleKind],
+    ) -> Vec<Vector<D>> {
+        let list = brute_force(position, &vec![true; position.len()], 3.1 * L0);
+        let mut out = vec![Vector::<D>::zeros(); position.len()];
+        add_artificial_viscosity(
+            MODEL,
+            position,
+            velocity,
+            kind,
+            &list,
+            kernel(),
+            2.5,
+            RHO,
+            &mut out,
+        );
+        out
+    }
+
+    /// The pair formula by hand: two fluid particles `distance` apart on the first axis, closing
+    /// at `speed`; the acceleration of the first.
+    fn pair_by_hand(distance: f64, speed: f64) -> f64 {
+        let (h, k) = (0.5 * kernel().radius, 2.5);
+        let mu = h * (speed * -distance) / (distance * distance + 0.01 * h * h);
+        let q = -0.01 * RHO * 20.0 * mu;
+        let w_prime = kernel().weight.derivative(distance, kernel().radius);
+        q * w_prime / (RHO * k)
+    }
+
+    fn pair_formula<const D: usize>() {
+        use ParticleKind::Fluid;
+        let x = |v: f64| Vector::<D>::from_fn(|d, _| if d == 0 { v } else { 0.0 });
+        let position = [x(0.0), x(1.2 * L0)];
+        // Closing at 0.3 m/s: pushed apart, equal and opposite.
+        let a = accelerate(&position, &[x(0.2), x(-0.1)], &[Fluid, Fluid]);
+        let want = pair_by_hand(1.2 * L0, 0.3);
+        assert!(want < 0.0);
+        assert!((a[0][0] - want).abs() < 1e-12 * want.abs(), "{a:?} {want}");
+        assert_eq!(a[1][0], -a[0][0]);
+        assert!((1..D).all(|d| a[0][d] == 0.0));
+        // Separating, or moving together: nothing.
+        let apart = accelerate(&position, &[x(-0.2), x(0.1)], &[Fluid, Fluid]);
+        assert_eq!(apart, vec![Vector::<D>::zeros(); 2]);
+        let together = accelerate(&position, &[x(0.5), x(0.5)], &[Fluid, Fluid]);
+        assert_eq!(together, vec![Vector::<D>::zeros(); 2]);
+        // Against a wall particle (velocity taken as 0) the fluid particle alone is pushed.
+        let wall = accelerate(&position, &[x(0.3), x(7.0)], &[Fluid, ParticleKind::Wall]);
+        assert!((wall[0][0] - want).abs() < 1e-12 * want.abs());
+        assert_eq!(wall[1], Vector::<D>::zeros());
+        // Dummies carry no pressure and no viscous pair term; out of range nothing either.
+        let dummy = accelerate(
+            &position,
+            &[x(0.3), x(0.0)],
+            &[Fluid, ParticleKind::DummyWall],
+        );
+        assert_eq!(dummy[0], Vector::<D>::zeros());
+        let far = accelerate(&[x(0.0), x(3.2 * L0)], &[x(0.3), x(0.0)], &[Fluid, Fluid]);
+        assert_eq!(far[0], Vector::<D>::zeros());
+        // The model `None` adds nothing.
+        let list = brute_force(&position, &[true, true], 3.1 * L0);
+        let mut out = vec![x(1.0); 2];
+        add_artificial_viscosity(
+            ArtificialViscosity::None,
+            &position,
+            &[x(0.2), x(-0.1)],
+            &[Fluid, Fluid],
+            &list,
+            kernel(),
+            2.5,
+            RHO,
+            &mut out,
+        );
+        assert_eq!(out, vec![x(1.0); 2]);
+    }
+
+    #[test]
+    fn approaching_pair_is_pushed_apart_by_the_formula_2d() {
+        pair_formula::<2>();
+    }
+
+    #[test]
+    fn approaching_pair_is_pushed_apart_by_the_formula_3d() {
+        pair_formula::<3>();
+    }
+
+    /// A jittered block of fluid particles with random velocities: the pair terms cancel (linear
+    /// momentum), and a rigid rotation of the block is not damped.
+    fn momentum_and_rotation<const D: usize>() {
+        let mut seed = 7u64;
+        let mut random = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let side: usize = if D == 2 { 8 } else { 4 };
+        let mut position = Vec::new();
+        for k in 0..side.pow(D as u32) {
+            let cell = Vector::<D>::from_fn(|d, _| ((k / side.pow(d as u32)) % side) as f64);
+            position.push((cell + Vector::<D>::from_fn(|_, _| 0.3 * random())) * L0);
+        }
+        let kind = vec![ParticleKind::Fluid; position.len()];
+        let velocity: Vec<Vector<D>> = (0..position.len())
+            .map(|_| Vector::<D>::from_fn(|_, _| random()))
+            .collect();
+        let a = accelerate(&position, &velocity, &kind);
+        let total = a.iter().fold(Vector::<D>::zeros(), |s, a| s + a);
+        let scale = a.iter().map(|a| a.norm()).fold(0.0, f64::max);
+        assert!(scale > 0.0);
+        assert!(total.norm() < 1e-12 * scale, "{total:?} against {scale}");
+        // Rotation about the first two axes: u = ω × r has u_ij·r_ij = 0 for every pair.
+        let rotation: Vec<Vector<D>> = position
+            .iter()
+            .map(|r| Vector::<D>::from_fn(|d, _| [-r[1], r[0], 0.0][d] * 3.0))
+            .collect();
+        let spin = accelerate(&position, &rotation, &kind);
+        assert!(spin.iter().all(|a| a.norm() < 1e-9 * scale), "{spin:?}");
+    }
+
+    #[test]
+    fn pair_terms_conserve_momentum_and_leave_a_rigid_rotation_alone_2d() {
+        momentum_and_rotation::<2>();
+    }
+
+    #[test]
+    fn pair_terms_conserve_momentum_and_leave_a_rigid_rotation_alone_3d() {
+        momentum_and_rotation::<3>();
+    }
+}
