@@ -100,9 +100,9 @@ pub fn add_artificial_viscosity<const D: usize>(
 mod tests {
     use super::*;
     use crate::neighbours::brute_force;
+    use crate::operators::tests::{lattice, uniform_noise, L0};
     use crate::weight::WeightFunction;
 
-    const L0: f64 = 0.01;
     const RHO: f64 = 1000.0;
     const MODEL: ArtificialViscosity = ArtificialViscosity::Monaghan {
         alpha: 0.01,
@@ -208,18 +208,10 @@ mod tests {
     /// A jittered block of fluid particles with random velocities: the pair terms cancel (linear
     /// momentum), and a rigid rotation of the block is not damped.
     fn momentum_and_rotation<const D: usize>() {
-        let mut seed = 7u64;
-        let mut random = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        let side: usize = if D == 2 { 8 } else { 4 };
-        let mut position = Vec::new();
-        for k in 0..side.pow(D as u32) {
-            let cell = Vector::<D>::from_fn(|d, _| ((k / side.pow(d as u32)) % side) as f64);
-            position.push((cell + Vector::<D>::from_fn(|_, _| 0.3 * random())) * L0);
+        let mut random = uniform_noise(7);
+        let (mut position, _, _) = lattice::<D>(if D == 2 { 4 } else { 2 });
+        for r in &mut position {
+            *r += Vector::<D>::from_fn(|_, _| 0.3 * L0 * random());
         }
         let kind = vec![ParticleKind::Fluid; position.len()];
         let velocity: Vec<Vector<D>> = (0..position.len())

@@ -35,6 +35,16 @@ pub(crate) fn lattice<const D: usize>(half: i32) -> (Vec<Vector<D>>, NeighbourLi
     (positions, list, interior)
 }
 
+/// A deterministic stream of pseudo-random numbers in [−0.5, 0.5) (a 64-bit LCG) from `seed`.
+pub(crate) fn uniform_noise(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
 /// The standard weight at `ratio · L0`.
 pub(crate) fn kernel(ratio: f64) -> Kernel {
     Kernel {

@@ -305,13 +305,7 @@ mod tests {
     fn variational_pair_forces_conserve_momentum() {
         let (mut position, _, _) = lattice::<2>(5);
         let l0 = (position[1] - position[0]).norm();
-        let mut state = 12345u64;
-        let mut random = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut random = crate::operators::tests::uniform_noise(12345);
         for x in &mut position {
             *x += Vector::<2>::new(random(), random()) * 0.6 * l0;
         }
