@@ -247,6 +247,13 @@ impl SchemeOptions {
                     ..default_mixed
                 },
             ),
+            (
+                "empty_space_viscous",
+                SchemeOptions {
+                    artificial_viscosity: monaghan,
+                    ..empty_space
+                },
+            ),
         ]
     }
 
