@@ -75,14 +75,15 @@ pub fn fluctuation(times: &[f64], values: &[f64], width: f64, window: (f64, f64)
 pub fn band_shares(series: &[(f64, f64)], width: f64, bands: &[(f64, f64)]) -> Vec<f64> {
     let n = series.len();
     let mean = series.iter().map(|s| s.1).sum::<f64>() / n as f64;
+    let centred: Vec<(f64, f64)> = series.iter().map(|&(t, x)| (t, x - mean)).collect();
     let power: Vec<(f64, f64)> = (1..=n / 2)
         .map(|m| {
             let f = m as f64 / (n as f64 * width);
             let (mut re, mut im) = (0.0, 0.0);
-            for &(t, x) in series {
+            for &(t, x) in &centred {
                 let phase = std::f64::consts::TAU * f * t;
-                re += (x - mean) * phase.cos();
-                im -= (x - mean) * phase.sin();
+                re += x * phase.cos();
+                im -= x * phase.sin();
             }
             // One-sided: every component but the Nyquist one stands for itself and its mirror.
             let weight = if 2 * m == n { 1.0 } else { 2.0 };
