@@ -357,8 +357,17 @@ fn accuracy_options_guard_and_probes_parse_and_bad_values_name_their_key() {
         (legacy.preset(), legacy.scheme()),
         (Preset::Legacy, SchemeOptions::LEGACY)
     );
+    // The default's bulk viscosity needs the number-density source: another source is refused,
+    // naming both keys and the way out.
+    let ecs = error_of(&format!(
+        "{GOOD}[scheme]\nsource = {{ kind = \"error_compensating\" }}\n"
+    ));
+    assert!(
+        ecs.contains("scheme.bulk_viscosity") && ecs.contains("scheme.source"),
+        "{ecs}"
+    );
     let options = parse(
-        "[scheme]\nsource = { kind = \"error_compensating\" }\nlaplacian = \"higher_order\"\npressure_gradient = \"corrected\"\n",
+        "[scheme]\nsource = { kind = \"error_compensating\" }\nbulk_viscosity = { kind = \"none\" }\nlaplacian = \"higher_order\"\npressure_gradient = \"corrected\"\n",
     )
     .unwrap()
     .scheme();

@@ -96,6 +96,8 @@ const KEYS: &[&str] = &[
     "scheme.source",
     "scheme.laplacian",
     "scheme.pressure_gradient",
+    "scheme.bulk_viscosity",
+    "scheme.bulk_viscosity.crossing_times",
     "solver.kind",
     "solver.preconditioner",
     "solver.tolerance",

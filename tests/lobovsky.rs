@@ -1,10 +1,12 @@
 //! Wall pressure of the Lobovsky et al. (2014) dam break at H/l0 = 30 (`cases/lobovsky_2d.toml`,
 //! run to T = t·sqrt(g/H) = 5.6): the default scheme's sensor-1 signal is smooth (fluctuation, as
-//! `mps_core::signal` defines it, ≤ 0.15 ρgH) where the `legacy` scheme's is not.
+//! `mps_core::signal` defines it, ≤ 0.15 ρgH) where the `legacy` scheme's is not, and it stays so
+//! when the step is halved, which it does not without the bulk viscosity.
 
 mod common;
 
 use mps_core::case::{Case, Preset, SchemeOptions};
+use mps_core::pressure::BulkViscosity;
 use mps_core::probes::probe_pressure;
 use mps_core::signal::SensorMeasures;
 use mps_core::{Simulation, Vector};
@@ -12,12 +14,15 @@ use mps_core::{Simulation, Vector};
 const HEIGHT: f64 = 0.3;
 const GRAVITY: f64 = 9.81;
 
-/// Sensor 1's measures for the case with `scheme`.
-fn sensor1(scheme: SchemeOptions) -> SensorMeasures {
+/// Sensor 1's measures for the case with `scheme` and a fixed step `dt`.
+fn sensor1(scheme: SchemeOptions, dt: f64) -> SensorMeasures {
     let case = common::with_scheme(&common::shipped_case("lobovsky_2d.toml"), &scheme);
     let case: Case = common::with(
         &case,
-        &[("time.end", (5.6 / (GRAVITY / HEIGHT).sqrt()).into())],
+        &[
+            ("time.end", (5.6 / (GRAVITY / HEIGHT).sqrt()).into()),
+            ("time.step", common::fixed_step(dt)),
+        ],
     );
     let probe = case.probes().iter().find(|p| p.name == "sensor1").unwrap();
     let point = Vector::<2>::new(probe.point[0], probe.point[1]);
@@ -37,8 +42,8 @@ fn default_wall_pressure_is_smooth_where_legacy_is_noisy() {
     let case = common::shipped_case("lobovsky_2d.toml");
     assert_eq!(case.preset(), Preset::Default);
     let (default, legacy) = (
-        sensor1(SchemeOptions::DEFAULT),
-        sensor1(SchemeOptions::LEGACY),
+        sensor1(SchemeOptions::DEFAULT, 1e-3),
+        sensor1(SchemeOptions::LEGACY, 1e-3),
     );
     eprintln!("sensor 1, default: {default:?}");
     eprintln!("sensor 1, legacy:  {legacy:?}");
@@ -53,8 +58,8 @@ fn default_wall_pressure_is_smooth_where_legacy_is_noisy() {
         legacy.fluctuation
     );
     // The experiment's sensor 1 by the same code: a smooth signal. The impact target is 0.1 in T;
-    // the default's artificial viscosity delays its impact by 0.15 (docs/validation.md §6), so the
-    // guard is that figure plus 0.05.
+    // the default's artificial viscosity delays its impact by 0.16 (docs/validation.md §6), so the
+    // guard is that figure plus 0.04.
     let rows = common::csv_rows("lobovsky_2014_H300_pressure_event5.csv");
     let scale = (GRAVITY / HEIGHT).sqrt();
     let rho_g_h = 1000.0 * GRAVITY * HEIGHT;
@@ -73,5 +78,35 @@ fn default_wall_pressure_is_smooth_where_legacy_is_noisy() {
     assert!(
         (impact - measured).abs() <= 0.2,
         "impact at T = {impact:.3} against {measured:.3}"
+    );
+}
+
+/// The relative change of sensor 1's fluctuation from Δt = 1 ms to 0.5 ms with `scheme`.
+fn fluctuation_change_over_a_halving(scheme: SchemeOptions) -> f64 {
+    let (coarse, fine) = (sensor1(scheme, 1e-3), sensor1(scheme, 5e-4));
+    eprintln!("sensor 1, 1 ms: {coarse:?}");
+    eprintln!("sensor 1, 0.5 ms: {fine:?}");
+    fine.fluctuation / coarse.fluctuation - 1.0
+}
+
+/// The default's ringing does not grow when the step is halved (measured −18 %; the target is
+/// 20 %, the guard 25 %); without the bulk viscosity it grows by about 95 % (guard: over 50 %).
+#[test]
+fn default_wall_pressure_converges_in_the_step_through_the_bulk_viscosity() {
+    let change = fluctuation_change_over_a_halving(SchemeOptions::DEFAULT);
+    assert!(
+        change.abs() < 0.25,
+        "default: change {:+.1} %",
+        100.0 * change
+    );
+    let without = SchemeOptions {
+        bulk_viscosity: BulkViscosity::None,
+        ..SchemeOptions::DEFAULT
+    };
+    let change = fluctuation_change_over_a_halving(without);
+    assert!(
+        change > 0.5,
+        "without the bulk viscosity: change {:+.1} %",
+        100.0 * change
     );
 }

@@ -154,9 +154,9 @@ fn still_water(
     std::fs::remove_dir_all(folder).unwrap();
 }
 
-// The target is 5 % of ρ g (H − y). With the case's options (the default's) the probes read up to
-// 7.5 % (2D) and 9.4 % (3D) off it (docs/validation.md §8): their guard is the measured figure
-// plus 2 points. The gauge reads the initial depth within the still-water drift target, 0.2 l0.
+// The target is 5 % of ρ g (H − y). With the case's options (the default's) the probes meet it,
+// reading up to 3.3 % (2D) and 4.9 % (3D) off it (docs/validation.md §8). The gauge reads the
+// initial depth within the still-water drift target, 0.2 l0.
 
 #[test]
 fn probes_and_a_gauge_read_still_water_2d() {
@@ -165,7 +165,7 @@ fn probes_and_a_gauge_read_still_water_2d() {
         None,
         None,
         (2.0, 2.5),
-        [0.095; 3],
+        [0.05; 3],
         0.2,
     );
 }
@@ -177,7 +177,7 @@ fn probes_and_a_gauge_read_still_water_3d() {
         None,
         None,
         (3.5, 4.0),
-        [0.115; 3],
+        [0.05; 3],
         0.2,
     );
 }

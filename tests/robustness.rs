@@ -302,7 +302,7 @@ fn sector_surface_test_keeps_surrounded_particles_off_the_free_surface() {
         assert!(default[k][1] < default[k][0]);
         assert!(default[k][1] < sectors[k][1]);
     }
-    for (k, measured) in [6.64, 10.16].into_iter().enumerate() {
+    for (k, measured) in [7.84, 9.84].into_iter().enumerate() {
         assert!(
             100.0 * default[k][0] <= measured + 1.0,
             "the default flags {:.2} %",
@@ -312,7 +312,7 @@ fn sector_surface_test_keeps_surrounded_particles_off_the_free_surface() {
     // Where the default's zeros lie: in water whose own pressure is near zero (a sheet, the jet),
     // not in the loaded corner; a flagged particle in loaded water carries most of the pressure
     // around it (the empty-space condition), where the β test's Dirichlet condition holds it at 0.
-    for (k, measured) in [0.056, 0.050].into_iter().enumerate() {
+    for (k, measured) in [0.048, 0.046].into_iter().enumerate() {
         assert!(
             default[k][2] <= measured + 0.02,
             "a surrounded zero of the default sits in water at {:.3} ρgH₀",
@@ -320,7 +320,7 @@ fn sector_surface_test_keeps_surrounded_particles_off_the_free_surface() {
         );
         assert!(default[k][2] < beta[k][2]);
     }
-    assert!(default[0][3] >= 0.712 - 0.1, "share {:.3}", default[0][3]);
+    assert!(default[0][3] >= 0.764 - 0.1, "share {:.3}", default[0][3]);
     assert_eq!(beta[0][3], 0.0);
     for (k, measured) in [3.44, 6.32].into_iter().enumerate() {
         assert!(cone[k][0] < default[k][0]);

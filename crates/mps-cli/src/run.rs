@@ -327,14 +327,15 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     );
     let _ = writeln!(
         t,
-        "  surface threshold {} ({:?}, condition {:?}), compressibility {:e} 1/Pa, source {:?}, shifting {:?}, artificial viscosity {:?}",
+        "  surface threshold {} ({:?}, condition {:?}), compressibility {:e} 1/Pa, source {:?}, shifting {:?}, artificial viscosity {:?}, bulk viscosity τ = {:e} s",
         p.surface_threshold,
         p.surface_detection,
         p.surface_condition,
         p.compressibility,
         p.source,
         p.shifting,
-        p.artificial_viscosity
+        p.artificial_viscosity,
+        p.bulk_viscosity_time
     );
     let _ = writeln!(
         t,

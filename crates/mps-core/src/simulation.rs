@@ -128,6 +128,12 @@ impl<const D: usize> Simulation<D> {
             laplacian_model: s.laplacian,
             surface_condition: s.surface_condition,
             artificial_viscosity: s.artificial_viscosity,
+            bulk_viscosity_time: s.bulk_viscosity.time(
+                l0,
+                case.density,
+                s.compressibility,
+                s.source.relaxation().unwrap_or(0.0),
+            ),
             solver: case.solver,
             walls: if s.wall_reflection {
                 crate::walls::Walls::new(&case.solids(), l0, s.collision_distance * l0)

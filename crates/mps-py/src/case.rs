@@ -162,6 +162,7 @@ impl PyCase {
             "artificial_viscosity",
             format!("{:?}", s.artificial_viscosity),
         )?;
+        scheme.set_item("bulk_viscosity", format!("{:?}", s.bulk_viscosity))?;
         let d = PyDict::new(py);
         d.set_item("scheme", scheme)?;
         d.set_item("solver", format!("{:?}", c.solver()))?;

@@ -174,6 +174,9 @@ pub struct SchemeFile {
     pub surface_condition: Option<crate::free_surface::SurfaceCondition>,
     /// Artificial viscosity (`{ kind = "none" }` or `{ kind = "monaghan", alpha, sound_speed }`).
     pub artificial_viscosity: Option<crate::artificial_viscosity::ArtificialViscosity>,
+    /// Bulk viscosity of the pressure equation (`{ kind = "none" }` or
+    /// `{ kind = "implicit", crossing_times }`).
+    pub bulk_viscosity: Option<crate::pressure::BulkViscosity>,
 }
 
 /// `[scheme.radius]` in multiples of l0.

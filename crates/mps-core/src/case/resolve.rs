@@ -7,7 +7,9 @@ use crate::artificial_viscosity::ArtificialViscosity;
 use crate::error::CaseError;
 use crate::free_surface::{SurfaceCondition, SurfaceDetection};
 use crate::io::{SnapshotColor, Snapshots};
-use crate::pressure::{Preconditioner, PressureGradient, PressureLaplacian, Solver, SourceTerm};
+use crate::pressure::{
+    BulkViscosity, Preconditioner, PressureGradient, PressureLaplacian, Solver, SourceTerm,
+};
 use crate::probes::{PressureProbe, WaveGauge};
 use crate::run::GuardOptions;
 use crate::shifting::Shifting;
@@ -50,6 +52,8 @@ pub struct SchemeOptions {
     pub surface_condition: SurfaceCondition,
     /// Artificial viscosity of the explicit stage.
     pub artificial_viscosity: ArtificialViscosity,
+    /// Bulk viscosity of the pressure equation.
+    pub bulk_viscosity: BulkViscosity,
 }
 
 impl SchemeOptions {
@@ -71,6 +75,7 @@ impl SchemeOptions {
         laplacian: PressureLaplacian::Standard,
         surface_condition: SurfaceCondition::Dirichlet,
         artificial_viscosity: ArtificialViscosity::None,
+        bulk_viscosity: BulkViscosity::None,
     };
 
     /// The `legacy` scheme: the book's constants plus the named stabilisation: the weight bounded
@@ -87,9 +92,20 @@ impl SchemeOptions {
     /// `docs/validation.md` §7): the variational pressure gradient over a number-density radius
     /// of 3.1 l0, a weakly compressible pressure equation (α = 5·10⁻⁷ 1/Pa: with the book's
     /// γ = 0.2 a sound speed `sqrt(γ/(ρα))` = 20 m/s), the empty-space surface condition
-    /// ([`SurfaceCondition::EmptySpace`]) and Monaghan's artificial viscosity
-    /// ([`ArtificialViscosity::Monaghan`]) at α = 0.01 with that sound speed.
+    /// ([`SurfaceCondition::EmptySpace`]), Monaghan's artificial viscosity
+    /// ([`ArtificialViscosity::Monaghan`]) at α = 0.01 with that sound speed, and the implicit bulk
+    /// viscosity of the pressure equation ([`BulkViscosity::Implicit`]) at one acoustic crossing
+    /// time of a spacing.
     pub const DEFAULT: SchemeOptions = SchemeOptions {
+        bulk_viscosity: BulkViscosity::Implicit {
+            crossing_times: 1.0,
+        },
+        ..SchemeOptions::EMPTY_SPACE_VISCOUS
+    };
+
+    /// The default without its bulk viscosity (the `empty_space_viscous` option set, the default
+    /// before the bulk viscosity; the `default_*` sets of the matrix are built on it).
+    const EMPTY_SPACE_VISCOUS: SchemeOptions = SchemeOptions {
         surface_condition: SurfaceCondition::EmptySpace,
         artificial_viscosity: SchemeOptions::MONAGHAN,
         ..SchemeOptions::VARIATIONAL_NUMBER_DENSITY
@@ -123,7 +139,8 @@ impl SchemeOptions {
 
     /// Named option sets: the presets and the candidates of the validation matrix
     /// (`docs/validation.md`), each a preset with accuracy options on top. One list, so that
-    /// determinism tests and the matrix cover every scheme option.
+    /// determinism tests and the matrix cover every scheme option. The `default_*` sets are
+    /// `empty_space_viscous` (the default without its bulk viscosity) with one option changed.
     pub fn option_sets() -> Vec<(&'static str, SchemeOptions)> {
         let ecs = SchemeOptions {
             source: SourceTerm::ErrorCompensating {},
@@ -152,19 +169,20 @@ impl SchemeOptions {
             ("book", SchemeOptions::BOOK),
             ("legacy", SchemeOptions::LEGACY),
             ("default", SchemeOptions::DEFAULT),
+            ("empty_space_viscous", SchemeOptions::EMPTY_SPACE_VISCOUS),
             ("variational", SchemeOptions::VARIATIONAL),
             (
                 "default_sectors",
                 SchemeOptions {
                     surface_detection: SurfaceDetection::Sectors,
-                    ..SchemeOptions::DEFAULT
+                    ..SchemeOptions::EMPTY_SPACE_VISCOUS
                 },
             ),
             (
                 "default_cone",
                 SchemeOptions {
                     surface_detection: SurfaceDetection::HollowCone,
-                    ..SchemeOptions::DEFAULT
+                    ..SchemeOptions::EMPTY_SPACE_VISCOUS
                 },
             ),
             (
@@ -172,14 +190,14 @@ impl SchemeOptions {
                 SchemeOptions {
                     source: SourceTerm::ErrorCompensating {},
                     compressibility: SchemeOptions::BOOK.compressibility,
-                    ..SchemeOptions::DEFAULT
+                    ..SchemeOptions::EMPTY_SPACE_VISCOUS
                 },
             ),
             (
                 "default_mixed",
                 SchemeOptions {
                     source: SourceTerm::Mixed { relaxation: 0.2 },
-                    ..SchemeOptions::DEFAULT
+                    ..SchemeOptions::EMPTY_SPACE_VISCOUS
                 },
             ),
             (
@@ -187,7 +205,7 @@ impl SchemeOptions {
                 SchemeOptions {
                     source: SourceTerm::Mixed { relaxation: 0.2 },
                     compressibility: SchemeOptions::BOOK.compressibility,
-                    ..SchemeOptions::DEFAULT
+                    ..SchemeOptions::EMPTY_SPACE_VISCOUS
                 },
             ),
             (
@@ -292,7 +310,7 @@ impl SchemeOptions {
                         sound_speed: 20.0,
                         boundary_factor: 0.0,
                     },
-                    ..SchemeOptions::DEFAULT
+                    ..SchemeOptions::EMPTY_SPACE_VISCOUS
                 },
             ),
             (
@@ -528,6 +546,30 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
             }
         }
         s.source = source;
+    }
+    if let Some(bulk) = file.bulk_viscosity {
+        if let BulkViscosity::Implicit { crossing_times } = bulk {
+            positive("scheme.bulk_viscosity.crossing_times", crossing_times)?;
+        }
+        s.bulk_viscosity = bulk;
+    }
+    if s.bulk_viscosity != BulkViscosity::None {
+        let key = "scheme.bulk_viscosity";
+        let value = s.bulk_viscosity;
+        if !matches!(s.source, SourceTerm::NumberDensity { .. }) {
+            return Err(CaseError::invalid(
+                key,
+                value,
+                format!("needs scheme.source = {{ kind = \"number_density\" }} (it is {:?}): the bulk viscosity is defined on the number-density source's sound speed; with this source set scheme.bulk_viscosity = {{ kind = \"none\" }}", s.source),
+            ));
+        }
+        if s.compressibility <= 0.0 {
+            return Err(CaseError::invalid(
+                key,
+                value,
+                "needs scheme.compressibility > 0 (it is 0): the bulk viscosity is defined on the quasi-compressible equation's sound speed sqrt(γ/(ρ α)); with α = 0 set scheme.bulk_viscosity = { kind = \"none\" }",
+            ));
+        }
     }
     Ok(s)
 }

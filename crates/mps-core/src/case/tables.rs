@@ -60,6 +60,7 @@ pub(super) fn scheme_table(options: &SchemeOptions, preset: Preset) -> Value {
         "artificial_viscosity".into(),
         value(&options.artificial_viscosity),
     );
+    table.insert("bulk_viscosity".into(), value(&options.bulk_viscosity));
     Value::Table(table)
 }
 

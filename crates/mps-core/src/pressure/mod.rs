@@ -1,8 +1,9 @@
 //! The pressure stage: Poisson equation assembly ([`assembly`]), its solution ([`solve`]), the
 //! negative-pressure clamp, the book's minimum-pressure gradient ([`gradient`]) and the variational
-//! gradient ([`variational`]).
+//! gradient ([`variational`]), and the bulk viscosity the equation can carry ([`bulk_viscosity`]).
 
 pub mod assembly;
+pub mod bulk_viscosity;
 pub mod cholesky;
 pub mod gradient;
 pub mod incomplete_cholesky;
@@ -16,6 +17,7 @@ pub mod variational;
 mod option_tests;
 
 pub use assembly::{PressureCoefficients, PressureLaplacian, PressureSystem};
+pub use bulk_viscosity::{add_bulk_viscosity, BulkViscosity};
 pub use gradient::{
     cmps_pressure_acceleration, corrected_pressure_acceleration, minimum_pressure,
     pressure_acceleration,

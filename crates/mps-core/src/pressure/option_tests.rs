@@ -1,6 +1,6 @@
 //! The accuracy options' formulas pinned on lattices and jittered point sets, D = 2 and 3: the
 //! number-density rate (HS, ECS), the higher-order Laplacian (HL), the CMPS and corrected (GC)
-//! gradients, the empty-space surface condition.
+//! gradients, the empty-space surface condition, the bulk viscosity.
 
 use super::*;
 use crate::free_surface::{PressureRole, SurfaceCondition};
@@ -387,4 +387,46 @@ fn empty_space_rows_2d() {
 #[test]
 fn empty_space_rows_3d() {
     empty_space_rows::<3>();
+}
+
+fn bulk_viscosity_is_the_stiff_limit_pressure_zeta_times_the_rate<const D: usize>() {
+    // A uniform compression u = −c x of the lattice: n = n⁰, so the number-density source is 0,
+    // and ė = (Dn/Dt)/n⁰ = c d K/n⁰. Where the α term dominates the equation, p = b Δt²/α with
+    // the scaled b and α: the bulk-viscous pressure ζ ė = τ ė/α, the same at every Δt.
+    let (pos, list, interior) = lattice::<D>(5);
+    let c = 0.3;
+    let u: Vec<Vector<D>> = pos.iter().map(|p| -p * c).collect();
+    let k = kernel(2.1);
+    let r = reference::<D>();
+    let mut rate = vec![0.0; pos.len()];
+    number_density_rate(&pos, &u, &list, k, |_| true, |_| true, &mut rate);
+    let rate_of_error = c * D as f64 * r.variational / r.n0_density;
+    let (alpha, density, relaxation) = (5e-7, 1000.0, 0.2);
+    let tau = BulkViscosity::Implicit {
+        crossing_times: 1.0,
+    }
+    .time(L0, density, alpha, relaxation);
+    for dt in [1e-3, 2.5e-4] {
+        let mut b = vec![0.0; pos.len()];
+        let scale = add_bulk_viscosity(tau, dt, r.n0_density, &rate, |_| true, &mut b);
+        assert!((scale - 1.0 / (1.0 + tau / dt)).abs() < 1e-15);
+        for &i in &interior {
+            let p = b[i] * dt * dt / (alpha * scale);
+            let want = tau * rate_of_error / alpha;
+            assert!(
+                (p - want).abs() < 1e-9 * want,
+                "Δt {dt}: p {p} against {want}"
+            );
+        }
+    }
+}
+
+#[test]
+fn bulk_viscosity_is_the_stiff_limit_pressure_zeta_times_the_rate_2d() {
+    bulk_viscosity_is_the_stiff_limit_pressure_zeta_times_the_rate::<2>();
+}
+
+#[test]
+fn bulk_viscosity_is_the_stiff_limit_pressure_zeta_times_the_rate_3d() {
+    bulk_viscosity_is_the_stiff_limit_pressure_zeta_times_the_rate::<3>();
 }

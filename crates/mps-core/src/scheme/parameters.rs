@@ -48,6 +48,9 @@ pub struct SchemeParameters<const D: usize> {
     pub surface_condition: crate::free_surface::SurfaceCondition,
     /// Artificial viscosity of the explicit stage.
     pub artificial_viscosity: crate::artificial_viscosity::ArtificialViscosity,
+    /// `τ = ζ α` \[s\] of the pressure equation's bulk viscosity ([`crate::pressure::bulk_viscosity`];
+    /// 0 without one).
+    pub bulk_viscosity_time: f64,
     /// Pressure solver.
     pub solver: Solver,
     /// Reflecting wall planes and obstacle boxes (empty without wall reflection).

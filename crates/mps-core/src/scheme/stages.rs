@@ -270,8 +270,29 @@ pub(super) fn assemble_pressure<const D: usize>(
         &mut w.divergence,
         &mut w.source,
     );
+    let mut coefficients = p.pressure_coefficients();
+    let tau = p.bulk_viscosity_time;
+    if tau > 0.0 {
+        operators::number_density_rate(
+            &s.position,
+            &s.velocity,
+            &w.neighbours.short,
+            p.number_density,
+            |i| role[i] == PressureRole::Inner,
+            |j| s.kind[j].is_active(),
+            &mut w.divergence,
+        );
+        coefficients.compressibility *= pressure::add_bulk_viscosity(
+            tau,
+            dt,
+            p.reference.n0_density,
+            &w.divergence,
+            |i| role[i] == PressureRole::Inner,
+            &mut w.source,
+        );
+    }
     w.system.assemble(
-        &p.pressure_coefficients(),
+        &coefficients,
         dt,
         &s.position,
         &w.neighbours.exact,
