@@ -563,13 +563,6 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
                 format!("needs scheme.source = {{ kind = \"number_density\" }} (it is {:?}): the bulk viscosity is defined on the number-density source's sound speed; with this source set scheme.bulk_viscosity = {{ kind = \"none\" }}", s.source),
             ));
         }
-        if s.compressibility <= 0.0 {
-            return Err(CaseError::invalid(
-                key,
-                value,
-                "needs scheme.compressibility > 0 (it is 0): the bulk viscosity is defined on the quasi-compressible equation's sound speed sqrt(γ/(ρ α)); with α = 0 set scheme.bulk_viscosity = { kind = \"none\" }",
-            ));
-        }
     }
     Ok(s)
 }

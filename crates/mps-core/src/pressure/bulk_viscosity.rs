@@ -26,7 +26,7 @@
 //! would, never more than all of it. The time `τ` is given in acoustic crossing times of a particle
 //! spacing, `τ = κ l0/c`, so that `ζ = κ ρ c l0/γ`: the same damping ratio at every resolution for
 //! waves of the same length in particle spacings. In incompressible flow `ė = 0` and the term
-//! does nothing.
+//! does nothing; with `α = 0` (`c` infinite) `τ = 0` and it leaves the equation.
 //!
 //! # References
 //! Stokes' bulk (volume) viscosity in the Navier–Stokes stress `σ = −p I + ζ (∇·u) I + …`; as
@@ -51,10 +51,12 @@ pub enum BulkViscosity {
 
 impl BulkViscosity {
     /// `τ = ζ α` \[s\] for spacing `l0`, density `ρ`, compressibility `α` and relaxation `γ`
-    /// (`c = sqrt(γ/(ρ α))`); 0 without a bulk viscosity.
+    /// (`c = sqrt(γ/(ρ α))`); 0 without a bulk viscosity, and 0 for `α = 0`, the incompressible
+    /// limit (`c` infinite), where the term leaves the equation.
     pub fn time(&self, spacing: f64, density: f64, compressibility: f64, relaxation: f64) -> f64 {
         match *self {
             BulkViscosity::None => 0.0,
+            BulkViscosity::Implicit { .. } if compressibility == 0.0 => 0.0,
             BulkViscosity::Implicit { crossing_times } => {
                 let sound_speed = (relaxation / (density * compressibility)).sqrt();
                 crossing_times * spacing / sound_speed
@@ -100,6 +102,7 @@ mod tests {
         };
         assert!((half.time(0.02, 1000.0, 5e-7, 0.2) - 5e-4).abs() < 1e-15);
         assert_eq!(BulkViscosity::None.time(0.01, 1000.0, 5e-7, 0.2), 0.0);
+        assert_eq!(b.time(0.01, 1000.0, 0.0, 0.2), 0.0);
     }
 
     /// The source gains `τ ė/Δt²` and the equation is divided by `1 + τ/Δt`; untargeted entries
