@@ -250,6 +250,7 @@ pub(super) fn assemble_pressure<const D: usize>(
 ) {
     w.source.resize(s.len(), 0.0);
     let role = &w.role;
+    let inner = |i: usize| role[i] == PressureRole::Inner;
     let inputs = SourceInputs {
         dt,
         n0: p.reference.n0_density,
@@ -264,12 +265,8 @@ pub(super) fn assemble_pressure<const D: usize>(
         start_density: &w.start_density,
         start_rate: &w.start_rate,
     };
-    p.source.evaluate(
-        &inputs,
-        |i| role[i] == PressureRole::Inner,
-        &mut w.divergence,
-        &mut w.source,
-    );
+    p.source
+        .evaluate(&inputs, inner, &mut w.divergence, &mut w.source);
     let mut coefficients = p.pressure_coefficients();
     let tau = p.bulk_viscosity_time;
     if tau > 0.0 {
@@ -278,7 +275,7 @@ pub(super) fn assemble_pressure<const D: usize>(
             &s.velocity,
             &w.neighbours.short,
             p.number_density,
-            |i| role[i] == PressureRole::Inner,
+            inner,
             |j| s.kind[j].is_active(),
             &mut w.divergence,
         );
@@ -287,7 +284,7 @@ pub(super) fn assemble_pressure<const D: usize>(
             dt,
             p.reference.n0_density,
             &w.divergence,
-            |i| role[i] == PressureRole::Inner,
+            inner,
             &mut w.source,
         );
     }
