@@ -478,6 +478,24 @@ fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
     assert!(set(&["time.end"]).unwrap_err().contains("KEY=VALUE"));
     let error = set(&["scheme.compressiblity=1e-7"]).unwrap_err();
     assert!(error.contains("compressiblity"), "{error}");
+    // A refused value deep in a table names the key set, without the merged text's line.
+    let error = set(&["time.end=0.5", r#"scheme.source={kind="ecs"}"#]).unwrap_err();
+    assert!(
+        error.starts_with(r#"scheme.source = { kind = "ecs" }: unknown variant `ecs`"#)
+            && !error.contains("line"),
+        "{error}"
+    );
+    // A file that does not parse on its own gets its own error and line, whatever is set.
+    let dir = scratch_dir("set_on_bad");
+    let bad = write_case(&dir, &format!("{GOOD}width = 1.0\n"));
+    let error = mps_cli::check(&bad, &["spacing=0.02".to_owned()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("unknown field `width`") && error.contains("line 13"),
+        "{error}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
     let case = case.to_str().unwrap();
     assert_eq!(cli(&["check", case, "--set", "time.end=0"]), 2);
     // A geometry too large for the machine runs once the limit is raised (checked, not run).

@@ -325,17 +325,42 @@ pub fn parse_override(text: &str) -> Result<(String, toml::Value), CaseError> {
     Ok((key.to_owned(), parsed))
 }
 
-/// `text` with each dotted key set to its value, resolved as a case named `name`.
+/// `text` with each dotted key set to its value, resolved as a case named `name`. When the
+/// merged text does not parse, the error names the key whose value alone breaks a file that
+/// parses without it; a file that does not parse on its own gets its own error, with its own
+/// line numbers.
 fn with_overrides<K: AsRef<str>>(
     text: &str,
     name: &str,
     folder: &Path,
     overrides: &[(K, toml::Value)],
 ) -> Result<Case, CaseError> {
-    let mut table: toml::Table = toml::from_str(text).map_err(|e| CaseError::Parse {
+    let base: toml::Table = toml::from_str(text).map_err(|e| CaseError::Parse {
         path: PathBuf::from(name),
         message: e.to_string(),
     })?;
+    let merged = merged_text(&base, overrides, name)?;
+    match Case::from_toml(&merged, name, folder) {
+        Err(CaseError::Parse { path, message }) => Err(match toml::from_str::<CaseFile>(text) {
+            Err(own) => CaseError::Parse {
+                path,
+                message: own.to_string(),
+            },
+            Ok(_) => {
+                blame_override(&base, overrides, name).unwrap_or(CaseError::Parse { path, message })
+            }
+        }),
+        resolved => resolved,
+    }
+}
+
+/// `base` with each dotted key set to its value, as TOML text.
+fn merged_text<K: AsRef<str>>(
+    base: &toml::Table,
+    overrides: &[(K, toml::Value)],
+    name: &str,
+) -> Result<String, CaseError> {
+    let mut table = base.clone();
     for (key, value) in overrides {
         let key = key.as_ref();
         let mut parts: Vec<&str> = key.split('.').collect();
@@ -355,26 +380,25 @@ fn with_overrides<K: AsRef<str>>(
         }
         at.insert(last.to_owned(), value.clone());
     }
-    let text = toml::to_string(&table).map_err(|e| {
-        CaseError::invalid("case", name, format!("cannot write the case back: {e}"))
-    })?;
-    Case::from_toml(&text, name, folder).map_err(|e| match e {
-        // Name the key the user set when the parser's message is about it.
-        CaseError::Parse { path, message } => {
-            let named = overrides
-                .iter()
-                .map(|(k, v)| (k.as_ref(), v))
-                .find(|(k, _)| message.contains(k.rsplit('.').next().unwrap_or(k)))
-                .map(|(k, v)| (k.to_owned(), v.to_string()));
-            match named {
-                Some((key, value)) => CaseError::Invalid {
-                    key,
-                    value,
-                    reason: message,
-                },
-                None => CaseError::Parse { path, message },
-            }
-        }
-        other => other,
+    toml::to_string(&table)
+        .map_err(|e| CaseError::invalid("case", name, format!("cannot write the case back: {e}")))
+}
+
+/// The first override that alone makes `base` (a file that parses) fail to parse, as an error
+/// naming its key and value with the parser's reason (without the line of the merged text,
+/// which is not the user's).
+fn blame_override<K: AsRef<str>>(
+    base: &toml::Table,
+    overrides: &[(K, toml::Value)],
+    name: &str,
+) -> Option<CaseError> {
+    overrides.iter().find_map(|(key, value)| {
+        let alone = merged_text(base, &[(key.as_ref(), value.clone())], name).ok()?;
+        let error = toml::from_str::<CaseFile>(&alone).err()?;
+        Some(CaseError::Invalid {
+            key: key.as_ref().to_owned(),
+            value: value.to_string(),
+            reason: error.message().trim().to_owned(),
+        })
     })
 }
