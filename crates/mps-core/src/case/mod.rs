@@ -6,11 +6,13 @@
 pub mod file;
 pub mod geometry;
 mod resolve;
+mod scheme_options;
 mod tables;
 
 pub use file::{CaseFile, Field, FrameFormat, Preset};
 pub use geometry::{FluidBlock, Obstacle, Tank};
-pub use resolve::{SchemeOptions, BYTES_PER_PARTICLE, MAX_RADIUS};
+pub use resolve::{BYTES_PER_PARTICLE, MAX_RADIUS};
+pub use scheme_options::SchemeOptions;
 
 use crate::error::CaseError;
 use crate::pressure::Solver;

@@ -130,7 +130,8 @@ impl<const D: usize> CellGrid<D> {
                 .product()
         };
         let limit = (MAX_CELLS_PER_PARTICLE * (n + 16)) as f64;
-        while !(cells(edge) <= limit) && edge.is_finite() {
+        // A NaN count (an infinite extent) is not within the limit either.
+        while (cells(edge).is_nan() || cells(edge) > limit) && edge.is_finite() {
             edge *= 2.0;
         }
         let mut dims = [1usize; D];
