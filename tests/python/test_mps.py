@@ -138,6 +138,9 @@ def test_errors_are_mps_errors_with_their_details(tmp_path):
     with pytest.raises(mps.CaseError) as unknown:
         case.replace({"scheme.compressiblity": 1e-7})
     assert unknown.value.key == "scheme.compressiblity"
+    with pytest.raises(mps.CaseError) as nested:
+        case.replace({"time.end": 0.5, "scheme.source": {"kind": "ecs"}})
+    assert nested.value.key == "scheme.source" and "unknown variant `ecs`" in nested.value.reason
     with pytest.raises(mps.CaseError):
         mps.Case.from_toml_str("dimension = 4\n")
     with pytest.raises(TypeError):
