@@ -331,6 +331,24 @@ mod tests {
         }
     }
 
+    /// Particles scattered over extents too wide for cells of the search radius, up to one whose
+    /// width overflows to infinity, still give every close pair (with coarser cells).
+    #[test]
+    fn scattered_particles_give_the_close_pairs() {
+        for far in [1e3, 1e300, 1e308] {
+            let points = vec![
+                [0.0, 0.0],
+                [0.5, 0.0],
+                [0.5, 0.9],
+                [far, far],
+                [-far, -far],
+                [far, 0.0],
+                [far + 0.5, 0.0],
+            ];
+            check(points, vec![true; 7], 1.0);
+        }
+    }
+
     #[test]
     fn lattice_particle_has_the_book_neighbour_counts() {
         let l0 = 0.025;
