@@ -131,7 +131,7 @@ impl<const D: usize> CellGrid<D> {
         };
         let limit = (MAX_CELLS_PER_PARTICLE * (n + 16)) as f64;
         // A NaN count (an infinite extent) is not within the limit either.
-        while (cells(edge).is_nan() || cells(edge) > limit) && edge.is_finite() {
+        while cells(edge).partial_cmp(&limit).is_none_or(|o| o.is_gt()) && edge.is_finite() {
             edge *= 2.0;
         }
         let mut dims = [1usize; D];
