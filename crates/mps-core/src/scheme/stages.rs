@@ -149,7 +149,7 @@ pub(super) fn number_density<const D: usize>(
     let kind = &s.kind;
     operators::number_density(
         &s.position,
-        &w.neighbours.short,
+        w.neighbours.short(),
         p.number_density,
         |i| kind[i].is_active(),
         |_| true,
@@ -257,7 +257,7 @@ pub(super) fn assemble_pressure<const D: usize>(
         number_density: &s.number_density,
         position: &s.position,
         velocity: &s.velocity,
-        neighbours: &w.neighbours.short,
+        neighbours: w.neighbours.short(),
         density_kernel: p.number_density,
         gradient_kernel: p.gradient,
         n0_gradient: p.reference.n0_gradient,
@@ -273,7 +273,7 @@ pub(super) fn assemble_pressure<const D: usize>(
         operators::number_density_rate(
             &s.position,
             &s.velocity,
-            &w.neighbours.short,
+            w.neighbours.short(),
             p.number_density,
             inner,
             |j| s.kind[j].is_active(),
@@ -337,7 +337,7 @@ pub(super) fn pressure_acceleration<const D: usize>(
             pressure::local_k(
                 &s.position,
                 &s.kind,
-                &w.neighbours.short,
+                w.neighbours.short(),
                 p.number_density,
                 p.reference.variational,
                 &mut w.local_k,
@@ -347,7 +347,7 @@ pub(super) fn pressure_acceleration<const D: usize>(
         pressure::variational_pressure_acceleration(
             &s.position,
             &s.kind,
-            &w.neighbours.short,
+            w.neighbours.short(),
             p.number_density,
             scale,
             p.density,
@@ -360,7 +360,7 @@ pub(super) fn pressure_acceleration<const D: usize>(
     pressure::minimum_pressure(
         &s.position,
         &s.kind,
-        &w.neighbours.short,
+        w.neighbours.short(),
         p.gradient.radius,
         &s.pressure,
         &mut w.minimum_pressure,
@@ -373,7 +373,7 @@ pub(super) fn pressure_acceleration<const D: usize>(
     gradient(
         &s.position,
         &s.kind,
-        &w.neighbours.short,
+        w.neighbours.short(),
         p.gradient,
         p.reference.n0_gradient,
         p.density,

@@ -19,9 +19,11 @@ pub struct VerletList<const D: usize> {
     /// The pairs closer than the cutoff at the positions of the last [`VerletList::refresh_exact`]
     /// call.
     pub exact: NeighbourList,
-    /// The pairs of [`VerletList::exact`] closer than its shorter cutoff (number density and
-    /// gradient), for the stages that need only those.
-    pub short: NeighbourList,
+    /// The pairs of [`VerletList::exact`] closer than the shorter cutoff, unless that is the
+    /// cutoff itself ([`VerletList::short`]).
+    short: NeighbourList,
+    /// Whether the shorter cutoff of the last [`VerletList::refresh_exact`] was the cutoff.
+    short_is_exact: bool,
     /// The pairs (within `cutoff + (s_i + s_j)/2` at `reference`).
     pub list: NeighbourList,
     grid: CellGrid<D>,
@@ -90,7 +92,21 @@ impl<const D: usize> VerletList<D> {
             });
         };
         filter(&self.list, &mut self.exact, cutoff);
-        filter(&self.exact, &mut self.short, short_cutoff);
+        self.short_is_exact = short_cutoff == cutoff;
+        if !self.short_is_exact {
+            filter(&self.exact, &mut self.short, short_cutoff);
+        }
+    }
+
+    /// The pairs closer than the shorter cutoff of the last [`VerletList::refresh_exact`] (number
+    /// density and gradient), for the stages that need only those: [`VerletList::exact`] itself
+    /// where the two cutoffs are equal.
+    pub fn short(&self) -> &NeighbourList {
+        if self.short_is_exact {
+            &self.exact
+        } else {
+            &self.short
+        }
     }
 }
 
@@ -157,10 +173,13 @@ mod tests {
                 "step {step}"
             );
             assert_eq!(
-                verlet.short,
+                *verlet.short(),
                 brute_force(&s.position, &active, 2.1 * l0),
                 "step {step}"
             );
+            // With the two cutoffs equal the shorter list is the exact one.
+            verlet.refresh_exact(s, 3.1 * l0, 3.1 * l0, skin);
+            assert_eq!(*verlet.short(), verlet.exact, "step {step}");
         }
         assert!(
             (12..60).contains(&verlet.builds),
