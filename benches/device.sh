@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Thread scaling on a many-core machine (issue 3; docs/performance.md). That machine has no network,
+# Thread scaling on a many-core machine (docs/performance.md). That machine has no network,
 # so the binaries are built here and carried there:
 #   benches/device.sh build        # here: the criterion bench `step`, the `mps` binary and the
 #                                  # `scaling` example, stripped, to target/device/

@@ -403,7 +403,7 @@ fn accuracy_options_guard_and_probes_parse_and_bad_values_name_their_key() {
         ),
         (
             "[[probes.pressure]]\nname = \"a\"\nwall = \"x_min\"\n",
-            "probes.pressure[0].height",
+            "probes.pressure[0].height is missing: a wall probe needs its height",
         ),
         (
             "[[probes.pressure]]\nname = \"a\"\n",
@@ -415,7 +415,11 @@ fn accuracy_options_guard_and_probes_parse_and_bad_values_name_their_key() {
         ),
         (
             "[[probes.pressure]]\nname = \"a\"\npoint = [0.1, 0.1]\nheight = 0.1\n",
-            "probes.pressure[0].height",
+            "probes.pressure[0].height = 0.1: applies to a wall probe",
+        ),
+        (
+            "[[probes.pressure]]\nname = \"a\"\npoint = [0.1, 0.1]\ntank = 0\n",
+            "probes.pressure[0].tank = 0: applies to a wall probe",
         ),
         ("[probes]\ninterval = 0\n", "probes.interval"),
         ("[guard]\nmax_speed = -1.0\n", "guard.max_speed"),

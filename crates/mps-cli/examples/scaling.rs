@@ -5,7 +5,9 @@
 //! milliseconds per step of each stage over the timed steps. Driven by
 //! `benches/scaling.sh`, which runs each spacing in its own process so the peak memory is its own.
 //!
-//! `cargo run --release --example scaling -- SPACING [START_S] [STEPS] [THREADS]`
+//! `cargo run --release --example scaling -- SPACING [START_S] [STEPS] [THREADS] [KEY=VALUE]...`
+//!
+//! Each `KEY=VALUE` sets a case-file key as `mps run --set` does, e.g. `scheme.preset="legacy"`.
 
 use mps_core::case::{parse_override, Case};
 use mps_core::scheme::Stage;
@@ -28,7 +30,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let spacing: f64 = args
         .get(1)
-        .expect("usage: scaling SPACING [START_S] [STEPS] [THREADS]")
+        .expect("usage: scaling SPACING [START_S] [STEPS] [THREADS] [KEY=VALUE]...")
         .parse()
         .expect("spacing");
     let start: f64 = args.get(2).map_or(0.1, |s| s.parse().expect("start time"));
@@ -43,7 +45,12 @@ fn main() {
         PathBuf::from("cases/dam_break_2d.toml")
     };
     let step = format!("time.step={{ kind = \"fixed\", dt = {:e} }}", 0.1 * spacing);
+    let given = args.iter().skip(5).cloned();
     let overrides = [format!("spacing={spacing:e}"), step, "time.end=10.0".into()]
+        .into_iter()
+        .chain(given)
+        .collect::<Vec<_>>();
+    let overrides = overrides
         .iter()
         .map(|o| parse_override(o))
         .collect::<Result<Vec<_>, _>>()

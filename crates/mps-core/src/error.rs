@@ -36,9 +36,25 @@ pub enum CaseError {
         /// Why it is rejected.
         reason: String,
     },
+    /// A key that this case needs is not given.
+    #[error("{key} is missing: {reason}")]
+    Missing {
+        /// Key path in the case file, e.g. `probes.gauge[0].z`.
+        key: String,
+        /// Why the case needs it.
+        reason: String,
+    },
 }
 
 impl CaseError {
+    /// A [`CaseError::Missing`] for `key`.
+    pub fn missing(key: impl Into<String>, reason: impl Into<String>) -> Self {
+        CaseError::Missing {
+            key: key.into(),
+            reason: reason.into(),
+        }
+    }
+
     /// An [`CaseError::Invalid`] for `key` with a displayable value.
     pub fn invalid(
         key: impl Into<String>,

@@ -51,6 +51,7 @@ pub(crate) fn case_error(py: Python<'_>, e: &CoreCaseError) -> PyErr {
         CoreCaseError::Invalid { key, value, reason } => {
             (key.clone(), value.clone(), reason.clone())
         }
+        CoreCaseError::Missing { key, reason } => (key.clone(), String::new(), reason.clone()),
         CoreCaseError::Read { path, cause } => {
             ("path".into(), path.display().to_string(), cause.to_string())
         }

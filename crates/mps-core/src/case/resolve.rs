@@ -367,13 +367,7 @@ fn gauges(
         let z = match (g.z, dimension) {
             (Some(z), 3) if z.is_finite() => Some(z),
             (Some(z), 3) => return Err(CaseError::invalid(key("z"), z, "must be finite")),
-            (None, 3) => {
-                return Err(CaseError::invalid(
-                    key("z"),
-                    "missing",
-                    "a 3D gauge needs its z",
-                ))
-            }
+            (None, 3) => return Err(CaseError::missing(key("z"), "a 3D gauge needs its z")),
             (Some(z), _) => {
                 return Err(CaseError::invalid(key("z"), z, "applies to 3D cases only"))
             }
@@ -424,9 +418,8 @@ fn probes(
                     }
                 };
                 let height = p.height.ok_or_else(|| {
-                    CaseError::invalid(
+                    CaseError::missing(
                         key("height"),
-                        "missing",
                         "a wall probe needs its height above the floor face",
                     )
                 })?;
@@ -461,18 +454,17 @@ fn probes(
             }
         };
         if p.wall.is_none() {
-            for (name, set) in [
-                ("height", p.height.is_some()),
-                ("across", p.across.is_some()),
-                ("tank", p.tank.is_some()),
-            ] {
-                if set {
-                    return Err(CaseError::invalid(
-                        key(name),
-                        "set",
-                        "applies to a wall probe (`wall = ...`) only",
-                    ));
-                }
+            let given = [
+                ("height", p.height.map(|v| format!("{v:?}"))),
+                ("across", p.across.map(|v| format!("{v:?}"))),
+                ("tank", p.tank.map(|v| format!("{v:?}"))),
+            ];
+            if let Some((name, value)) = given.into_iter().find_map(|(name, v)| Some((name, v?))) {
+                return Err(CaseError::Invalid {
+                    key: key(name),
+                    value,
+                    reason: "applies to a wall probe (`wall = ...`) only".into(),
+                });
             }
         }
         probes.push(PressureProbe {
@@ -720,11 +712,11 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         fluid.push(FluidBlock { min, max });
     }
     if fluid.is_empty() {
-        return Err(CaseError::invalid(
-            "geometry.fluid",
-            "[]",
-            "at least one fluid block is needed",
-        ));
+        return Err(CaseError::Invalid {
+            key: "geometry.fluid".into(),
+            value: "[]".into(),
+            reason: "at least one fluid block is needed".into(),
+        });
     }
     let solids = Solids {
         tanks: &tanks,
