@@ -158,6 +158,9 @@ def test_errors_are_mps_errors_with_their_details(tmp_path):
     with pytest.raises(mps.CaseError) as nested:
         case.replace({"time.end": 0.5, "scheme.source": {"kind": "ecs"}})
     assert nested.value.key == "scheme.source" and "unknown variant `ecs`" in nested.value.reason
+    with pytest.raises(mps.CaseError) as absent:
+        mps.Case.from_toml(ROOT / "tests" / "data" / "bad_cases" / "gauge_3d_without_z.toml")
+    assert (absent.value.key, absent.value.value, absent.value.reason) == ("probes.gauge[0].z", "", "a 3D gauge needs its z")
     with pytest.raises(mps.CaseError):
         mps.Case.from_toml_str("dimension = 4\n")
     with pytest.raises(TypeError):
