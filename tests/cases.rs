@@ -469,7 +469,9 @@ fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
     };
     let text = set(&["time.end=0.25", "scheme.preset=book"]).unwrap();
     assert!(
-        text.contains("end 0.25 s") && text.contains("preset Book"),
+        text.contains("\n    [time]\n    end = 0.25\n")
+            && text.contains("\n    [scheme]\n    preset = \"book\"\n")
+            && text.contains("\n    weight = { kind = \"standard\" }\n"),
         "{text}"
     );
     // The fixed step's Courant number at sqrt(2 g H₀), H₀ = 0.5 m: 3.130 m/s · 1 ms / 0.01 m.

@@ -10,6 +10,7 @@ import sys
 import textwrap
 import threading
 import time
+import tomllib
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -41,7 +42,15 @@ def test_version_and_case_properties():
     case = mps.Case.from_toml(case_path("dam_break_2d_book.toml"))
     assert (case.dimension, case.spacing) == (2, 0.025)
     assert case.particle_counts == {"fluid": 200, "wall": 192, "dummy": 192, "total": 584}
-    assert case.parameters["scheme"]["preset"] == "book"
+    parameters = case.parameters
+    assert parameters["scheme"]["preset"] == "book"
+    assert parameters["scheme"]["weight"] == {"kind": "standard"}
+    assert parameters["scheme"]["radius"] == {"number_density": 2.1, "gradient": 2.1, "laplacian": 3.1}
+    assert parameters["solver"]["preconditioner"] == "multigrid"
+    assert parameters["time"]["step"]["kind"] == "fixed" and parameters["time"]["end"] == case.end_time
+    # The resolved tables, in place of the case's own, give the same parameters.
+    tables = tomllib.loads(case.resolved_tables)
+    assert case.replace(tables).parameters == parameters
     assert mps.Case.from_toml_str(case.toml, name="again").particle_counts == case.particle_counts
     # A case pickles (a process pool takes it) as its text, name and folder, and runs the same.
     changed = case.replace({"time.end": 0.01})

@@ -267,6 +267,14 @@ fn short(x: f64) -> String {
 }
 
 /// [`short`] for each component, as `[a, b]`.
+/// "every step" or "every N steps".
+fn every(steps: u64) -> String {
+    match steps {
+        1 => "every step".to_owned(),
+        n => format!("every {n} steps"),
+    }
+}
+
 fn shorts(values: &[f64]) -> String {
     let parts: Vec<String> = values.iter().map(|&x| short(x)).collect();
     format!("[{}]", parts.join(", "))
@@ -280,10 +288,9 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     let _ = writeln!(t, "case {}: valid", case.name());
     let _ = writeln!(
         t,
-        "  dimension {}, spacing {} m, preset {:?}",
+        "  dimension {}, spacing {} m",
         case.dimension(),
-        case.spacing(),
-        case.preset()
+        case.spacing()
     );
     let _ = writeln!(
         t,
@@ -315,53 +322,37 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         p.viscosity,
         p.gravity.as_slice()
     );
-    let _ = writeln!(t, "  weight {:?}", p.number_density.weight);
     let _ = writeln!(
         t,
-        "  radii: number density {} m, gradient {} m, Laplacian {} m",
+        "  radii: number density {} m, gradient {} m, Laplacian {} m; collision distance {} m",
         short(p.number_density.radius),
         short(p.gradient.radius),
-        short(p.laplacian.radius)
+        short(p.laplacian.radius),
+        short(p.collision.distance)
     );
     let r = p.reference;
     let _ = writeln!(
         t,
-        "  n0: number density {:.10}, gradient {:.10}, Laplacian {:.10}; lambda {:.10e} m² ({:.10} l0²)",
+        "  n0: number density {:.10}, gradient {:.10}, Laplacian {:.10}; lambda {:.10e} m² ({:.10} l0²); variational K = {:.10}",
         r.n0_density,
         r.n0_gradient,
         r.n0_laplacian,
         r.lambda,
-        r.lambda / (p.spacing * p.spacing)
+        r.lambda / (p.spacing * p.spacing),
+        r.variational
     );
     let _ = writeln!(
         t,
-        "  collision: distance {} m, restitution {}",
-        p.collision.distance, p.collision.restitution
+        "  bulk viscosity time τ = {} s",
+        short(p.bulk_viscosity_time)
     );
     let _ = writeln!(
         t,
-        "  surface threshold {} ({:?}, condition {:?}), compressibility {:e} 1/Pa, source {:?}, shifting {:?}, artificial viscosity {:?}, bulk viscosity τ = {:e} s",
-        p.surface_threshold,
-        p.surface_detection,
-        p.surface_condition,
-        p.compressibility,
-        p.source,
-        p.shifting,
-        p.artificial_viscosity,
-        p.bulk_viscosity_time
+        "  resolved tables (every key as a case file sets it; radii and distances in l0):"
     );
-    let _ = writeln!(
-        t,
-        "  pressure gradient {:?} (variational K = {:.10})",
-        p.pressure_gradient, r.variational
-    );
-    let _ = writeln!(t, "  solver {:?}", p.solver);
-    let _ = writeln!(
-        t,
-        "  time step {:?}, end {} s",
-        sim.time_step(),
-        sim.end_time()
-    );
+    for line in case.resolved_tables().lines() {
+        let _ = writeln!(t, "    {line}");
+    }
     let speed = mps_core::run::free_fall_speed(sim.particles(), &p.gravity, p.spacing);
     if let Some(courant) = sim.time_step().courant_number(speed, p.spacing) {
         let _ = writeln!(
@@ -377,15 +368,49 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     );
     let _ = writeln!(
         t,
-        "  output: every {} steps to {}, fields {:?}",
-        case.output_interval(),
+        "  output {} to {}, fields [{}]",
+        every(case.output_interval()),
         case.output_folder().display(),
         case.output_fields()
+            .iter()
+            .map(|f| f.name())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
+    let names = |names: Vec<&str>| names.join(", ");
     let _ = writeln!(
         t,
-        "  checkpoints: every {} steps and when a run stops, the newest {} kept",
-        case.checkpoint_interval(),
+        "  formats [{}]",
+        names(case.output_formats().iter().map(|f| f.name()).collect())
+    );
+    if !case.probes().is_empty() || !case.gauges().is_empty() || case.diagnostics() {
+        let _ = writeln!(
+            t,
+            "  probes {}: {} pressure, {} wave gauge, diagnostics {}",
+            every(case.probe_interval()),
+            case.probes().len(),
+            case.gauges().len(),
+            if case.diagnostics() { "on" } else { "off" }
+        );
+    }
+    for p in case.probes() {
+        let _ = writeln!(t, "    pressure {} at {} m", p.name, shorts(&p.point));
+    }
+    for g in case.gauges() {
+        let z = g.z.map_or(String::new(), |z| format!(", z = {}", short(z)));
+        let _ = writeln!(
+            t,
+            "    gauge {} at x = {}{z} m above the floor row at y = {} m, reading {}",
+            g.name,
+            short(g.x),
+            short(g.floor),
+            g.reading.name()
+        );
+    }
+    let _ = writeln!(
+        t,
+        "  checkpoints {} and when a run stops, the newest {} kept",
+        every(case.checkpoint_interval()),
         case.checkpoint_keep()
     );
     let g = sim.guard();

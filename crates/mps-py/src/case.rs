@@ -48,6 +48,28 @@ pub(crate) fn to_toml(value: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
     )))
 }
 
+/// A TOML value as Python (str, int, float, bool, and lists and dicts of them).
+fn to_python<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(x) => x.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(items) => {
+            let items = items.iter().map(|v| to_python(py, v));
+            PyList::new(py, items.collect::<PyResult<Vec<_>>>()?)?.into_any()
+        }
+        toml::Value::Table(table) => {
+            let d = PyDict::new(py);
+            for (k, v) in table {
+                d.set_item(k, to_python(py, v)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
 #[pymethods]
 impl PyCase {
     /// Reads and validates a case file.
@@ -146,39 +168,25 @@ impl PyCase {
         Ok(d)
     }
 
-    /// The resolved parameters as plain values (scheme, solver, time stepping, output), the
-    /// options' names as `mps check` prints them.
+    /// The resolved `[scheme]`, `[solver]` and `[time]` tables as case-file TOML, every key set
+    /// (what `mps check` prints).
+    #[getter]
+    fn resolved_tables(&self) -> String {
+        self.inner.resolved_tables()
+    }
+
+    /// The resolved parameters as plain values: `scheme`, `solver` and `time` as the dicts of
+    /// [`Self::resolved_tables`] (options as `{"kind": ..., ...}`), and the physics and output
+    /// interval.
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = &self.inner;
-        let s = &c.scheme();
-        let scheme = PyDict::new(py);
-        scheme.set_item("preset", format!("{:?}", c.preset()).to_lowercase())?;
-        scheme.set_item("weight", format!("{:?}", s.weight))?;
-        scheme.set_item("radius_number_density", s.radius_number_density)?;
-        scheme.set_item("radius_gradient", s.radius_gradient)?;
-        scheme.set_item("radius_laplacian", s.radius_laplacian)?;
-        scheme.set_item("collision_distance", s.collision_distance)?;
-        scheme.set_item("restitution", s.restitution)?;
-        scheme.set_item("surface_threshold", s.surface_threshold)?;
-        scheme.set_item("surface_detection", format!("{:?}", s.surface_detection))?;
-        scheme.set_item("shifting", format!("{:?}", s.shifting))?;
-        scheme.set_item("compressibility", s.compressibility)?;
-        scheme.set_item("source", format!("{:?}", s.source))?;
-        scheme.set_item("wall_reflection", s.wall_reflection)?;
-        scheme.set_item("pressure_gradient", format!("{:?}", s.pressure_gradient))?;
-        scheme.set_item("laplacian", format!("{:?}", s.laplacian))?;
-        scheme.set_item("surface_condition", format!("{:?}", s.surface_condition))?;
-        scheme.set_item(
-            "artificial_viscosity",
-            format!("{:?}", s.artificial_viscosity),
-        )?;
-        scheme.set_item("bulk_viscosity", format!("{:?}", s.bulk_viscosity))?;
+        let tables: toml::Table =
+            toml::from_str(&c.resolved_tables()).expect("the resolved tables are TOML");
         let d = PyDict::new(py);
-        d.set_item("scheme", scheme)?;
-        d.set_item("solver", format!("{:?}", c.solver()))?;
-        d.set_item("time_step", format!("{:?}", c.time_step()))?;
-        d.set_item("end_time", c.end_time())?;
+        for (name, table) in &tables {
+            d.set_item(name, to_python(py, table)?)?;
+        }
         d.set_item("density", c.density())?;
         d.set_item("viscosity", c.viscosity())?;
         d.set_item("gravity", c.gravity())?;

@@ -167,6 +167,17 @@ impl Case {
         self.end_time
     }
 
+    /// The resolved `[scheme]`, `[solver]` and `[time]` tables as case-file TOML, every key set
+    /// (radii and distances in l0, as a case file gives them): in place of the case's own tables
+    /// they resolve to the same options (`mps check` prints them).
+    pub fn resolved_tables(&self) -> String {
+        tables::text(&[
+            ("scheme", tables::scheme_table(&self.scheme, self.preset)),
+            ("solver", tables::solver_table(&self.solver)),
+            ("time", tables::time_table(self.time_step, self.end_time)),
+        ])
+    }
+
     /// Tanks.
     pub fn tanks(&self) -> &[Tank] {
         &self.tanks
@@ -423,22 +434,20 @@ fn refused(key: &str, value: &toml::Value, reason: impl Into<String>) -> CaseErr
     }
 }
 
-/// `value` as TOML for a message, its floats in their shortest form (`1e300`, not 301 digits).
+/// `value` as TOML for a message, its floats in their shortest form (`1e300`, not 301 digits),
+/// a table's `kind` first (the tag that names an option).
 pub(crate) fn shown(value: &toml::Value) -> String {
     let join = |items: Vec<String>| items.join(", ");
     match value {
         toml::Value::Float(x) => format!("{x:?}"),
         toml::Value::Array(items) => format!("[{}]", join(items.iter().map(shown).collect())),
         toml::Value::Table(table) if table.is_empty() => "{}".to_owned(),
-        toml::Value::Table(table) => format!(
-            "{{ {} }}",
-            join(
-                table
-                    .iter()
-                    .map(|(k, v)| format!("{k} = {}", shown(v)))
-                    .collect()
-            )
-        ),
+        toml::Value::Table(table) => {
+            let (tag, rest): (Vec<_>, Vec<_>) = table.iter().partition(|(k, _)| *k == "kind");
+            let entries = tag.into_iter().chain(rest);
+            let entries = entries.map(|(k, v)| format!("{k} = {}", shown(v)));
+            format!("{{ {} }}", join(entries.collect()))
+        }
         other => other.to_string(),
     }
 }

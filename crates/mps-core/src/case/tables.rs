@@ -5,6 +5,7 @@
 use super::file::{PreconditionerFile, Preset};
 use super::SchemeOptions;
 use crate::pressure::{Preconditioner, Solver};
+use crate::time::TimeStepping;
 use toml::{Table, Value};
 
 /// A value of one of the scheme's serialisable option types as TOML.
@@ -95,6 +96,49 @@ pub(super) fn solver_table(solver: &Solver) -> Value {
     Value::Table(table)
 }
 
+/// The `[time]` table that resolves to `step` and `end`.
+pub(super) fn time_table(step: TimeStepping, end: f64) -> Value {
+    let mut step_table = Table::new();
+    match step {
+        TimeStepping::Fixed { dt } => {
+            step_table.insert("kind".into(), "fixed".into());
+            step_table.insert("dt".into(), dt.into());
+        }
+        TimeStepping::Adaptive {
+            max_dt,
+            courant,
+            viscous,
+        } => {
+            step_table.insert("kind".into(), "adaptive".into());
+            step_table.insert("max_dt".into(), max_dt.into());
+            step_table.insert("courant".into(), courant.into());
+            step_table.insert("viscous".into(), viscous.into());
+        }
+    }
+    let mut table = Table::new();
+    table.insert("end".into(), end.into());
+    table.insert("step".into(), Value::Table(step_table));
+    Value::Table(table)
+}
+
+/// `tables` as case-file TOML: a `[name]` header per table, then one `key = value` line per
+/// entry (`preset` first, then in key order), each value inline with its floats in their shortest
+/// form.
+pub(super) fn text(tables: &[(&str, Value)]) -> String {
+    let mut out = String::new();
+    for (name, table) in tables {
+        out.push_str(&format!("[{name}]\n"));
+        let Value::Table(entries) = table else {
+            unreachable!("the resolved options are tables")
+        };
+        let (first, rest): (Vec<_>, Vec<_>) = entries.iter().partition(|(k, _)| *k == "preset");
+        for (key, value) in first.into_iter().chain(rest) {
+            out.push_str(&format!("{key} = {}\n", super::shown(value)));
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::Case;
@@ -104,6 +148,58 @@ mod tests {
     fn case() -> Case {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/dam_break_2d.toml");
         Case::from_path(&path).unwrap()
+    }
+
+    /// The options a case resolves to.
+    fn options(case: &Case) -> (Preset, SchemeOptions, Solver, TimeStepping, f64) {
+        let c = case;
+        (
+            c.preset(),
+            c.scheme(),
+            c.solver(),
+            c.time_step(),
+            c.end_time(),
+        )
+    }
+
+    /// The printed tables, in place of a case's own, resolve to the same options: every option
+    /// set, every solver and both kinds of time step.
+    #[test]
+    fn resolved_tables_resolve_to_the_case_options() {
+        let base = case();
+        let text = base.resolved_tables();
+        assert!(
+            text.starts_with("[scheme]\npreset = \"default\"\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("\nweight = { kind = \"bounded\", min_distance = 0.5 }\n"),
+            "{text}"
+        );
+        assert!(text.contains("\n[time]\nend = 2.0\n"), "{text}");
+        let step: Table = toml::from_str("v = { kind = \"adaptive\", max_dt = 0.002 }").unwrap();
+        let mut cases = vec![base.replace(&[("time.step", step["v"].clone())]).unwrap()];
+        cases.extend(
+            SchemeOptions::option_sets()
+                .into_iter()
+                .map(|(_, o)| base.with_scheme(&o).unwrap()),
+        );
+        cases.extend(
+            Solver::variants()
+                .into_iter()
+                .map(|(_, s)| base.with_solver(&s).unwrap()),
+        );
+        cases.push(base.clone());
+        for case in cases {
+            let text = case.resolved_tables();
+            let tables: Vec<(String, Value)> = toml::from_str::<Table>(&text)
+                .unwrap_or_else(|e| panic!("{e}: {text}"))
+                .into_iter()
+                .collect();
+            assert_eq!(tables.len(), 3, "{text}");
+            let again = base.replace(&tables).unwrap();
+            assert_eq!(options(&again), options(&case), "{text}");
+        }
     }
 
     #[test]
