@@ -266,7 +266,6 @@ fn short(x: f64) -> String {
     }
 }
 
-/// [`short`] for each component, as `[a, b]`.
 /// "every step" or "every N steps".
 fn every(steps: u64) -> String {
     match steps {
@@ -275,6 +274,12 @@ fn every(steps: u64) -> String {
     }
 }
 
+/// The names, comma-separated.
+fn names<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    names.collect::<Vec<_>>().join(", ")
+}
+
+/// [`short`] for each component, as `[a, b]`.
 fn shorts(values: &[f64]) -> String {
     let parts: Vec<String> = values.iter().map(|&x| short(x)).collect();
     format!("[{}]", parts.join(", "))
@@ -371,17 +376,12 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         "  output {} to {}, fields [{}]",
         every(case.output_interval()),
         case.output_folder().display(),
-        case.output_fields()
-            .iter()
-            .map(|f| f.name())
-            .collect::<Vec<_>>()
-            .join(", ")
+        names(case.output_fields().iter().map(|f| f.name()))
     );
-    let names = |names: Vec<&str>| names.join(", ");
     let _ = writeln!(
         t,
         "  formats [{}]",
-        names(case.output_formats().iter().map(|f| f.name()).collect())
+        names(case.output_formats().iter().map(|f| f.name()))
     );
     if !case.probes().is_empty() || !case.gauges().is_empty() || case.diagnostics() {
         let _ = writeln!(

@@ -291,13 +291,15 @@ impl Case {
     /// A new case: this one with the scheme options `scheme`, written into its text as a complete
     /// `[scheme]` table (the preset kept as its label) and validated as a case file is.
     pub fn with_scheme(&self, scheme: &SchemeOptions) -> Result<Case, CaseError> {
-        self.replace(&[("scheme", tables::scheme_table(scheme, self.preset))])
+        let table = tables::scheme_table(scheme, self.preset);
+        self.replace(&[("scheme", toml::Value::Table(table))])
     }
 
     /// A new case: this one with the pressure solver `solver`, written into its text as a
     /// complete `[solver]` table and validated as a case file is.
     pub fn with_solver(&self, solver: &Solver) -> Result<Case, CaseError> {
-        self.replace(&[("solver", tables::solver_table(solver))])
+        let table = tables::solver_table(solver);
+        self.replace(&[("solver", toml::Value::Table(table))])
     }
 
     /// [`Case::from_path`] with each dotted key set to its value first, as [`Case::replace`] does
@@ -443,11 +445,18 @@ pub(crate) fn shown(value: &toml::Value) -> String {
         toml::Value::Array(items) => format!("[{}]", join(items.iter().map(shown).collect())),
         toml::Value::Table(table) if table.is_empty() => "{}".to_owned(),
         toml::Value::Table(table) => {
-            let (tag, rest): (Vec<_>, Vec<_>) = table.iter().partition(|(k, _)| *k == "kind");
-            let entries = tag.into_iter().chain(rest);
-            let entries = entries.map(|(k, v)| format!("{k} = {}", shown(v)));
+            let entries = key_first(table, "kind").map(|(k, v)| format!("{k} = {}", shown(v)));
             format!("{{ {} }}", join(entries.collect()))
         }
         other => other.to_string(),
     }
+}
+
+/// The entries of `table`, the one named `first` (if any) first, then in key order.
+pub(crate) fn key_first<'a>(
+    table: &'a toml::Table,
+    first: &'a str,
+) -> impl Iterator<Item = (&'a String, &'a toml::Value)> {
+    let (head, rest): (Vec<_>, Vec<_>) = table.iter().partition(|(k, _)| *k == first);
+    head.into_iter().chain(rest)
 }

@@ -23,7 +23,7 @@ fn pair(entries: [(&str, Value); 3]) -> Value {
 }
 
 /// The `[scheme]` table that resolves to `options` (every key set, `preset` as given).
-pub(super) fn scheme_table(options: &SchemeOptions, preset: Preset) -> Value {
+pub(super) fn scheme_table(options: &SchemeOptions, preset: Preset) -> Table {
     let mut table = Table::new();
     table.insert("preset".into(), value(&preset));
     table.insert("weight".into(), value(&options.weight));
@@ -62,11 +62,11 @@ pub(super) fn scheme_table(options: &SchemeOptions, preset: Preset) -> Value {
         value(&options.artificial_viscosity),
     );
     table.insert("bulk_viscosity".into(), value(&options.bulk_viscosity));
-    Value::Table(table)
+    table
 }
 
 /// The `[solver]` table that resolves to `solver`.
-pub(super) fn solver_table(solver: &Solver) -> Value {
+pub(super) fn solver_table(solver: &Solver) -> Table {
     let mut table = Table::new();
     match *solver {
         Solver::Direct => {
@@ -93,11 +93,11 @@ pub(super) fn solver_table(solver: &Solver) -> Value {
             table.insert("warm_start".into(), warm_start.into());
         }
     }
-    Value::Table(table)
+    table
 }
 
 /// The `[time]` table that resolves to `step` and `end`.
-pub(super) fn time_table(step: TimeStepping, end: f64) -> Value {
+pub(super) fn time_table(step: TimeStepping, end: f64) -> Table {
     let mut step_table = Table::new();
     match step {
         TimeStepping::Fixed { dt } => {
@@ -118,21 +118,17 @@ pub(super) fn time_table(step: TimeStepping, end: f64) -> Value {
     let mut table = Table::new();
     table.insert("end".into(), end.into());
     table.insert("step".into(), Value::Table(step_table));
-    Value::Table(table)
+    table
 }
 
 /// `tables` as case-file TOML: a `[name]` header per table, then one `key = value` line per
 /// entry (`preset` first, then in key order), each value inline with its floats in their shortest
 /// form.
-pub(super) fn text(tables: &[(&str, Value)]) -> String {
+pub(super) fn text(tables: &[(&str, Table)]) -> String {
     let mut out = String::new();
     for (name, table) in tables {
         out.push_str(&format!("[{name}]\n"));
-        let Value::Table(entries) = table else {
-            unreachable!("the resolved options are tables")
-        };
-        let (first, rest): (Vec<_>, Vec<_>) = entries.iter().partition(|(k, _)| *k == "preset");
-        for (key, value) in first.into_iter().chain(rest) {
+        for (key, value) in super::key_first(table, "preset") {
             out.push_str(&format!("{key} = {}\n", super::shown(value)));
         }
     }
@@ -151,8 +147,7 @@ mod tests {
     }
 
     /// The options a case resolves to.
-    fn options(case: &Case) -> (Preset, SchemeOptions, Solver, TimeStepping, f64) {
-        let c = case;
+    fn options(c: &Case) -> (Preset, SchemeOptions, Solver, TimeStepping, f64) {
         (
             c.preset(),
             c.scheme(),
