@@ -181,11 +181,9 @@ impl PyCase {
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let c = &self.inner;
-        let tables: toml::Table =
-            toml::from_str(&c.resolved_tables()).expect("the resolved tables are TOML");
         let d = PyDict::new(py);
-        for (name, table) in &tables {
-            d.set_item(name, to_python(py, table)?)?;
+        for (name, table) in c.resolved() {
+            d.set_item(name, to_python(py, &toml::Value::Table(table))?)?;
         }
         d.set_item("density", c.density())?;
         d.set_item("viscosity", c.viscosity())?;

@@ -167,15 +167,20 @@ impl Case {
         self.end_time
     }
 
-    /// The resolved `[scheme]`, `[solver]` and `[time]` tables as case-file TOML, every key set
+    /// The resolved `[scheme]`, `[solver]` and `[time]` tables, each by its name, every key set
     /// (radii and distances in l0, as a case file gives them): in place of the case's own tables
-    /// they resolve to the same options (`mps check` prints them).
-    pub fn resolved_tables(&self) -> String {
-        tables::text(&[
+    /// they resolve to the same options.
+    pub fn resolved(&self) -> [(&'static str, toml::Table); 3] {
+        [
             ("scheme", tables::scheme_table(&self.scheme, self.preset)),
             ("solver", tables::solver_table(&self.solver)),
             ("time", tables::time_table(self.time_step, self.end_time)),
-        ])
+        ]
+    }
+
+    /// [`Case::resolved`] as case-file TOML (`mps check` prints it).
+    pub fn resolved_tables(&self) -> String {
+        tables::text(&self.resolved())
     }
 
     /// Tanks.
