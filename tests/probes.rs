@@ -147,9 +147,28 @@ fn still_water(
         steps.iter().all(|r| r.iter().all(|v| v.is_finite())),
         "NaN in diagnostics"
     );
+    let cg = diagnostics
+        .iter()
+        .position(|c| c == "cg_iterations")
+        .unwrap();
     assert!(
-        steps.len() > 10 && steps.last().unwrap()[11] > 0.0,
+        steps.len() > 10 && steps.last().unwrap()[cg] > 0.0,
         "CG iterations recorded"
+    );
+    // Still water's pressure along the floor scatters little from particle to particle.
+    let noise = diagnostics
+        .iter()
+        .position(|c| c == "floor_pressure_noise_Pa")
+        .unwrap();
+    let rho_g_h = 1000.0 * 9.8 * depth;
+    let largest = steps.iter().map(|r| r[noise]).fold(0.0, f64::max);
+    println!(
+        "{label} floor pressure noise: at most {:.2} % of ρgH",
+        100.0 * largest / rho_g_h
+    );
+    assert!(
+        steps.iter().all(|r| r[noise] < 0.05 * rho_g_h),
+        "floor pressure noise over 5 % of ρgH"
     );
     std::fs::remove_dir_all(folder).unwrap();
 }

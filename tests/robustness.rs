@@ -7,6 +7,7 @@ mod common;
 use mps_core::case::{Preset, SchemeOptions};
 use mps_core::measures::{
     self, column_height, front_position, kinetic_energy, max_fluid_speed, mechanical_energy,
+    FlowMeasures,
 };
 use mps_core::{ParticleKind, Simulation};
 
@@ -330,4 +331,40 @@ fn sector_surface_test_keeps_surrounded_particles_off_the_free_surface() {
             100.0 * cone[k][0]
         );
     }
+}
+
+/// The time mean, sampled every 10 steps up to `end`, of the thesis case's pressure noise along
+/// the floor with `preset` (the flow measures' `floor_pressure_noise`: the bottom 2 fluid rows,
+/// each particle against the linear fit of its bottom-row neighbours within 2.1 l0), in ρgH₀.
+fn floor_pressure_noise(preset: Preset, end: f64) -> f64 {
+    let case = common::with_scheme(
+        &common::shipped_case("dam_break_2d.toml"),
+        &SchemeOptions::preset(preset),
+    );
+    let case = common::with(&case, &[("time.end", end.into())]);
+    let mut sim = Simulation::<2>::from_case(&case);
+    let mut samples = Vec::new();
+    while !sim.finished() {
+        sim.step().unwrap_or_else(|e| panic!("{e}"));
+        if sim.statistics().steps % 10 == 0 {
+            samples.push(FlowMeasures::of(&sim, case.tanks().first()).floor_pressure_noise);
+        }
+    }
+    samples.iter().sum::<f64>() / samples.len() as f64 / THESIS_HYDROSTATIC_PA
+}
+
+/// The default's pressure along the floor scatters less from particle to particle than
+/// `legacy`'s (docs/validation.md §3: 2.04 against 3.80 % of ρgH₀ to 1 s); the default's guard is
+/// its measured figure plus a tenth of it.
+#[test]
+fn default_pressure_along_the_floor_is_less_noisy_than_legacy() {
+    let default = floor_pressure_noise(Preset::Default, 1.0);
+    let legacy = floor_pressure_noise(Preset::Legacy, 1.0);
+    eprintln!(
+        "thesis case to 1 s, pressure noise along the floor: default {:.2} %, legacy {:.2} % of ρgH₀",
+        100.0 * default,
+        100.0 * legacy
+    );
+    assert!(default <= 1.1 * 0.0204, "{:.2} %", 100.0 * default);
+    assert!(default < legacy);
 }

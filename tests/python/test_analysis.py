@@ -142,11 +142,14 @@ def test_measures_are_the_cores():
     assert start["front"] == pytest.approx(0.25, abs=1e-12)
     assert start["column_height"] == pytest.approx(0.5, abs=1e-12)
     assert start["kinetic_energy"] == 0.0 and start["max_speed"] == 0.0
+    assert start["floor_pressure_noise"] == 0.0  # no pressure before the first step
     sim.run(until=0.2)
     later = sim.measures()
     assert later["front"] > start["front"] and later["column_height"] < start["column_height"]
     assert later["mechanical_energy"] < start["mechanical_energy"]
     assert 0 < later["density_error_mean"] <= later["density_error_max"]
+    # The bottom rows' particle-to-particle pressure noise: some, well under a tenth of ρgH₀.
+    assert 0 < later["floor_pressure_noise"] < 0.1 * 1000 * 9.8 * 0.5
 
 
 def test_measures_of_a_frame_equal_those_of_the_simulation(tmp_path):

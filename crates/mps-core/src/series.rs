@@ -81,7 +81,7 @@ impl SeriesKind {
                 gauges.iter().map(|g| format!("{}_m", g.name)).collect()
             }
             SeriesKind::Diagnostics(_) => {
-                h.push_str("# diagnostics: front and column height [m] from the first tank's lower-x wall face and floor; energies [J] (per metre of depth in 2D); density error |n* - n0|/n0 over inner fluid; CG of the step (0 at the start); step wall time [s]\n");
+                h.push_str("# diagnostics: front and column height [m] from the first tank's lower-x wall face and floor; energies [J] (per metre of depth in 2D); density error |n* - n0|/n0 over inner fluid; floor pressure noise [Pa]: the particle-to-particle noise of the two fluid rows above the floor (each particle's pressure less the linear fit of its bottom-row neighbours' within 2.1 l0, root mean square); CG of the step (0 at the start); step wall time [s]\n");
                 [
                     "dt_s",
                     "front_m",
@@ -91,6 +91,7 @@ impl SeriesKind {
                     "max_speed_m_s",
                     "density_error_mean",
                     "density_error_max",
+                    "floor_pressure_noise_Pa",
                     "ghosts",
                     "cg_iterations",
                     "cg_residual",
@@ -248,6 +249,7 @@ impl SeriesOutput {
                     m.max_speed,
                     m.density_error.mean,
                     m.density_error.max,
+                    m.floor_pressure_noise,
                     sim.statistics().ghosts as f64,
                     r.solve.iterations as f64,
                     r.solve.relative_residual,

@@ -41,15 +41,17 @@ pub(crate) fn read_frame<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<
 }
 
 /// The core's flow measures (`mps_core::measures::FlowMeasures`) of a frame of a run of `case`:
-/// its positions and velocities float64 (N, D), kind codes int8, number density float64 and
-/// surface flags bool (N,).
+/// its positions and velocities float64 (N, D), kind codes int8, pressure and number density
+/// float64 and surface flags bool (N,).
 #[pyfunction]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn frame_measures<'py>(
     py: Python<'py>,
     case: &PyCase,
     positions: PyReadonlyArray2<'_, f64>,
     velocities: PyReadonlyArray2<'_, f64>,
     kind: PyReadonlyArray1<'_, i8>,
+    pressure: PyReadonlyArray1<'_, f64>,
     number_density: PyReadonlyArray1<'_, f64>,
     surface: PyReadonlyArray1<'_, bool>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -74,13 +76,14 @@ pub(crate) fn frame_measures<'py>(
         }
     };
     scalars("kind", kinds.len())?;
+    scalars("pressure", pressure.len())?;
     scalars("number_density", number_density.len())?;
     scalars("surface", surface.len())?;
     let m = with_simulation!(&sim, s => {
         let state = Particles {
             position: vectors_of(&positions, Some(n), "positions")?,
             velocity: vectors_of(&velocities, Some(n), "velocities")?,
-            pressure: vec![0.0; n],
+            pressure: pressure.as_array().to_vec(),
             number_density: number_density.as_array().to_vec(),
             kind: kinds,
             surface: surface.as_array().to_vec(),
@@ -103,5 +106,6 @@ pub(crate) fn measures_dict<'py>(
     d.set_item("max_speed", m.max_speed)?;
     d.set_item("density_error_mean", m.density_error.mean)?;
     d.set_item("density_error_max", m.density_error.max)?;
+    d.set_item("floor_pressure_noise", m.floor_pressure_noise)?;
     Ok(d)
 }

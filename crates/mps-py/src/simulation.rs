@@ -361,7 +361,9 @@ impl PySimulation {
     /// The core's flow measures of the current state (`mps_core::measures::FlowMeasures`):
     /// `front` and `column_height` [m] at the first tank's lower-x wall, `kinetic_energy` and
     /// `mechanical_energy` [J, per metre of depth in 2D], `max_speed` [m/s], and
-    /// `density_error_mean` / `density_error_max` (|n* − n⁰|/n⁰ over inner fluid).
+    /// `density_error_mean` / `density_error_max` (|n* − n⁰|/n⁰ over inner fluid), and
+    /// `floor_pressure_noise` [Pa] (the particle-to-particle pressure noise of the two fluid rows
+    /// above the first tank's floor).
     fn measures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = with_simulation!(&self.inner, s => FlowMeasures::of(s, self.case.tanks().first()));
         measures_dict(py, &m)

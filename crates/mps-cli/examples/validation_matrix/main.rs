@@ -1,17 +1,19 @@
 //! The validation matrix of the scheme option sets (`SchemeOptions::option_sets`): Lobovsky et al.
 //! (2014) wall pressure at H/l0 = 30 (and 60 with `--fine`) and with Δt halved and quartered,
 //! still water, Martin & Moyce (1952) front and column height, SPHERIC Test 2 (Kleefsman et al.
-//! 2005: gauges H2 and H4, sensor P1) and the thesis case (robustness, energy, cost).
+//! 2005: gauges H2 and H4, sensor P1) and the thesis case (robustness, energy, pressure noise along
+//! the floor, cost).
 //! Writes `docs/validation-matrix.md` (or the path after `--out`).
 //!
 //! `cargo run --release --example validation_matrix -- [--fine] [--out FILE] [--only NAME,...]`
 //!
 //! With `--cost-only` it runs only the cost per step of the sets ([`cost::table`]) and writes
-//! `docs/validation-matrix-cost.md` (or `--out FILE`).
+//! `docs/validation-matrix-cost.md` (or `--out FILE`); with `--thesis-only` only their thesis case
+//! ([`thesis::only_table`]), into `docs/validation-matrix-thesis.md` (or `--out FILE`).
 
 use mps_core::case::{Case, SchemeOptions};
 use mps_core::martin_moyce::{self, WIDTH as MM_A};
-use mps_core::measures::{max_fluid_speed, mechanical_energy};
+use mps_core::measures::max_fluid_speed;
 use mps_core::probes::{gauge_readings, probe_pressure};
 use mps_core::signal::SensorMeasures;
 use mps_core::{ParticleKind, Simulation, Vector};
@@ -22,6 +24,7 @@ use std::time::Instant;
 
 mod cost;
 mod targets;
+mod thesis;
 
 const LOBOVSKY_H: f64 = 0.3;
 /// SPHERIC Test 2's spacing for every set, and the finer one for [`FINE_SPHERIC`] only [m].
@@ -309,29 +312,6 @@ fn impact_time(mut samples: impl Iterator<Item = (f64, f64)>) -> f64 {
         .map_or(f64::NAN, |(t, _)| t)
 }
 
-/// The thesis case to 2 s: max fluid speed, largest rise of the mechanical energy over 0.05 s (%),
-/// ghosts.
-fn thesis(scheme: SchemeOptions) -> Result<[f64; 3], String> {
-    let c = case("dam_break_2d.toml", scheme, &[]);
-    let l0 = c.spacing();
-    let mut sim = Simulation::<2>::from_case(&c);
-    let energy = |s: &Simulation<2>| {
-        mechanical_energy(s.particles(), c.density(), l0, &s.parameters().gravity)
-    };
-    let (mut speed, mut rise, mut last) = (0.0f64, f64::NEG_INFINITY, energy(&sim));
-    if let Some(trip) = run(&mut sim, |s| {
-        speed = speed.max(max_fluid_speed(s.particles()));
-        if s.step_count() % 50 == 0 {
-            let e = energy(s);
-            rise = rise.max(100.0 * (e - last) / last.abs());
-            last = e;
-        }
-    }) {
-        return Err(trip);
-    }
-    Ok([speed, rise, sim.statistics().ghosts as f64])
-}
-
 struct Row {
     name: &'static str,
     coarse: Result<Vec<SensorMeasures>, String>,
@@ -341,7 +321,7 @@ struct Row {
     still: Result<Still, String>,
     mm: Vec<(f64, Result<[f64; 3], String>)>,
     spheric: Vec<(f64, Result<[f64; 5], String>)>,
-    thesis: Result<[f64; 3], String>,
+    thesis: Result<thesis::Thesis, String>,
     /// Median wall time per step on the thesis case [ms] ([`cost`]); `None` if it tripped.
     cost: Option<f64>,
 }
@@ -355,6 +335,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let fine = args.iter().any(|a| a == "--fine");
     let cost_only = args.iter().any(|a| a == "--cost-only");
+    let thesis_only = args.iter().any(|a| a == "--thesis-only");
     let out = args
         .iter()
         .position(|a| a == "--out")
@@ -362,6 +343,8 @@ fn main() {
         .unwrap_or_else(|| {
             root().join(if cost_only {
                 "docs/validation-matrix-cost.md"
+            } else if thesis_only {
+                "docs/validation-matrix-thesis.md"
             } else {
                 "docs/validation-matrix.md"
             })
@@ -380,6 +363,9 @@ fn main() {
     };
     if cost_only {
         return write(&out, &cost::table(&sets, &command, only.is_some()));
+    }
+    if thesis_only {
+        return write(&out, &thesis::only_table(&sets, &command, only.is_some()));
     }
     let started = Instant::now();
     let rows: Vec<Row> = sets
@@ -406,7 +392,7 @@ fn main() {
                     .chain(FINE_SPHERIC.contains(&name).then_some(SPHERIC_L0.1))
                     .map(|l0| (l0, spheric(scheme, l0)))
                     .collect(),
-                thesis: thesis(scheme),
+                thesis: thesis::thesis(scheme),
                 cost: None,
             }
         })
@@ -548,22 +534,8 @@ fn main() {
             }
         }
     }
-    let _ = writeln!(t, "\n## Thesis case (`cases/dam_break_2d.toml`, 2 s)\n\nTargets: finite, max speed ≤ 9.39 m/s, mechanical energy not rising; cost per step at most 1.5× `legacy`. The cost is measured after the other runs, on one thread, in {} interleaved rounds of every set and `legacy` (median; `legacy` {}).\n\n| set | max speed | largest energy rise over 0.05 s | ghosts | ms per step | × legacy |\n|---|---|---|---|---|---|", cost::ROUNDS, legacy_cost.map_or("tripped".into(), |c| format!("{c:.2} ms")));
-    for r in &rows {
-        let (ms, ratio) = cost::cells(r.cost, legacy_cost);
-        match &r.thesis {
-            Ok([speed, rise, ghosts]) => {
-                let _ = writeln!(
-                    t,
-                    "| {} | {speed:.2} m/s | {rise:+.3} % | {ghosts:.0} | {ms} | {ratio} |",
-                    r.name
-                );
-            }
-            Err(e) => {
-                let _ = writeln!(t, "| {} | {} | | | | |", r.name, trip(e));
-            }
-        }
-    }
+    let thesis_rows: Vec<_> = (rows.iter()).map(|r| (r.name, &r.thesis, r.cost)).collect();
+    t.push_str(&thesis::section(&thesis_rows, legacy_cost));
     write(&out, &t);
 }
 

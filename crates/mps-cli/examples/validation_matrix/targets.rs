@@ -124,7 +124,10 @@ fn groups(
         Group {
             name: "thesis case",
             checks: vec![
-                ("robust to 2 s", Some(thesis.is_some_and(|t| t[0] <= 9.39))),
+                (
+                    "robust to 2 s",
+                    Some(thesis.is_some_and(|t| t.speed <= 9.39)),
+                ),
                 (
                     "cost ≤ 1.5 × legacy",
                     r.cost.zip(legacy_cost).map(|(t, c)| t <= 1.5 * c),

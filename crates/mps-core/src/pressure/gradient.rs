@@ -163,7 +163,7 @@ pub fn corrected_pressure_acceleration<const D: usize>(
 }
 
 /// The determinant of a 2×2 or 3×3 matrix.
-fn determinant<const D: usize>(m: &nalgebra::SMatrix<f64, D, D>) -> f64 {
+pub(crate) fn determinant<const D: usize>(m: &nalgebra::SMatrix<f64, D, D>) -> f64 {
     match D {
         2 => m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)],
         _ => {

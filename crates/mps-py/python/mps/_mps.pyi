@@ -140,6 +140,7 @@ def frame_measures(
     positions: npt.NDArray[np.float64],
     velocities: npt.NDArray[np.float64],
     kind: npt.NDArray[np.int8],
+    pressure: npt.NDArray[np.float64],
     number_density: npt.NDArray[np.float64],
     surface: npt.NDArray[np.bool_],
 ) -> Dict[str, float]: ...

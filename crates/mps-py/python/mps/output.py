@@ -54,13 +54,15 @@ class Frame:
 
     def measures(self, case: Case) -> Dict[str, float]:
         """The core's flow measures of this frame of a run of `case`, as `Simulation.measures()`
-        gives them (the frame needs the velocity, kind, number_density and surface fields)."""
+        gives them (the frame needs the velocity, kind, pressure, number_density and surface
+        fields)."""
         return dict(
             frame_measures(
                 case,
                 self.positions,
                 self.arrays["velocity"],
                 self.arrays["kind"],
+                self.arrays["pressure"],
                 self.arrays["number_density"],
                 self.arrays["surface"],
             )

@@ -13,6 +13,11 @@ use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{ParticleKind, Particles};
 use crate::reduce;
 
+mod pressure_noise;
+pub use pressure_noise::{
+    bottom_pressure_deviations, bottom_pressure_noise, FLOOR_FIT_RADIUS, FLOOR_ROWS,
+};
+
 /// The front rule's connectivity radius in l0: a fluid particle with another fluid particle this
 /// close counts for the front, the column height and a wave gauge's surface reading.
 pub const CONNECTIVITY_RADIUS: f64 = 2.1;
@@ -240,6 +245,10 @@ pub struct FlowMeasures {
     pub max_speed: f64,
     /// `|n* − n⁰|/n⁰` over inner fluid of the last step.
     pub density_error: DensityError,
+    /// The particle-to-particle pressure noise along the floor \[Pa\]: [`bottom_pressure_noise`]
+    /// of the [`FLOOR_ROWS`] fluid rows above the floor, fit radius [`FLOOR_FIT_RADIUS`] l0 (NaN
+    /// without a tank, or with no particle counted).
+    pub floor_pressure_noise: f64,
 }
 
 impl FlowMeasures {
@@ -259,12 +268,14 @@ impl FlowMeasures {
     ) -> Self {
         let l0 = p.spacing;
         let rows = tank.map(|t| t.inner_wall_rows(l0));
-        let (front, column_height) = match rows {
+        let (front, column_height, floor_pressure_noise) = match rows {
             Some(rows) => (
                 front_position(s, CONNECTIVITY_RADIUS * l0, rows[0].0),
                 column_height(s, CONNECTIVITY_RADIUS * l0, l0, rows[0].0, rows[1].0),
+                bottom_pressure_noise(s, rows[1].0, FLOOR_ROWS, l0, FLOOR_FIT_RADIUS * l0)
+                    .unwrap_or(f64::NAN),
             ),
-            None => (f64::NAN, f64::NAN),
+            None => (f64::NAN, f64::NAN, f64::NAN),
         };
         FlowMeasures {
             front,
@@ -273,6 +284,7 @@ impl FlowMeasures {
             mechanical_energy: mechanical_energy(s, p.density, l0, &p.gravity),
             max_speed: max_fluid_speed(s),
             density_error: density_error(s, p.reference.n0_density),
+            floor_pressure_noise,
         }
     }
 }
