@@ -9,13 +9,14 @@
 //!
 //! With `--cost-only` it runs only the cost per step of the sets ([`cost::table`]) and writes
 //! `docs/validation-matrix-cost.md` (or `--out FILE`); with `--thesis-only` only their thesis case
-//! ([`thesis::only_table`]), into `docs/validation-matrix-thesis.md` (or `--out FILE`).
+//! ([`thesis::only_table`]), into `docs/validation-matrix-thesis.md`, and with `--lobovsky-only`
+//! only their Lobovsky runs ([`lobovsky::only_table`]), into `docs/validation-matrix-lobovsky.md`
+//! (or `--out FILE`).
 
 use mps_core::case::{Case, SchemeOptions};
 use mps_core::martin_moyce::{self, WIDTH as MM_A};
 use mps_core::measures::max_fluid_speed;
 use mps_core::probes::{gauge_readings, probe_pressure};
-use mps_core::signal::SensorMeasures;
 use mps_core::{ParticleKind, Simulation, Vector};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -23,10 +24,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 mod cost;
+mod lobovsky;
 mod targets;
 mod thesis;
 
-const LOBOVSKY_H: f64 = 0.3;
 /// SPHERIC Test 2's spacing for every set, and the finer one for [`FINE_SPHERIC`] only [m].
 const SPHERIC_L0: (f64, f64) = (0.04, 0.03);
 /// The sets SPHERIC Test 2 also runs at the finer spacing.
@@ -67,65 +68,6 @@ fn run<const D: usize>(
         each(sim);
     }
     None
-}
-
-/// Measures of the four Lobovsky sensors with the case's Δt divided by `divisor`, or the guard's
-/// trip.
-fn lobovsky(
-    file: &str,
-    scheme: SchemeOptions,
-    divisor: f64,
-) -> Result<Vec<SensorMeasures>, String> {
-    let end = ("time.end", (5.6 / (9.81 / LOBOVSKY_H).sqrt()).into());
-    let mut c = case(file, scheme, std::slice::from_ref(&end));
-    if divisor != 1.0 {
-        if let mps_core::time::TimeStepping::Fixed { dt } = c.time_step() {
-            let mut step = toml::Table::new();
-            step.insert("kind".into(), "fixed".into());
-            step.insert("dt".into(), (dt / divisor).into());
-            c = case(file, scheme, &[end, ("time.step", step.into())]);
-        }
-    }
-    let points: Vec<Vector<2>> = c
-        .probes()
-        .iter()
-        .map(|p| Vector::<2>::new(p.point[0], p.point[1]))
-        .collect();
-    let mut sim = Simulation::<2>::from_case(&c);
-    let mut times = vec![0.0];
-    let mut series = vec![vec![0.0]; points.len()];
-    let l0 = c.spacing();
-    if let Some(trip) = run(&mut sim, |s| {
-        times.push(s.time());
-        for (k, p) in points.iter().enumerate() {
-            series[k].push(probe_pressure(s.particles(), p, l0));
-        }
-    }) {
-        return Err(trip);
-    }
-    Ok(series
-        .iter()
-        .map(|p| SensorMeasures::of(&times, p, c.density(), 9.81, LOBOVSKY_H))
-        .collect())
-}
-
-/// The measures of the Lobovsky experiment's sensors 1–4 (event 5, nondimensional in the file:
-/// `T = t·sqrt(g/H)`, `p/(ρgH)`), by the code that measures the runs.
-fn lobovsky_experiment() -> Vec<SensorMeasures> {
-    let rows = data("lobovsky_2014_H300_pressure_event5.csv");
-    let (g, rho) = (9.81, 1000.0);
-    let times: Vec<f64> = rows
-        .iter()
-        .map(|r| r[0] / (g / LOBOVSKY_H).sqrt())
-        .collect();
-    // Columns: T, sensor 1, 2, 2L (lateral), 3, 4.
-    [1, 2, 4, 5]
-        .iter()
-        .map(|&c| {
-            let p: Vec<f64> = rows.iter().map(|r| r[c] * rho * g * LOBOVSKY_H).collect();
-            SensorMeasures::of(&times, &p, rho, g, LOBOVSKY_H)
-        })
-        .collect()
 }
 
 /// Still water (`cases/hydrostatic_2d.toml` with the scheme), `end` seconds: max speed after 1 s
@@ -314,10 +256,7 @@ fn impact_time(mut samples: impl Iterator<Item = (f64, f64)>) -> f64 {
 
 struct Row {
     name: &'static str,
-    coarse: Result<Vec<SensorMeasures>, String>,
-    half: Result<Vec<SensorMeasures>, String>,
-    quarter: Result<Vec<SensorMeasures>, String>,
-    fine: Option<Result<Vec<SensorMeasures>, String>>,
+    lobovsky: lobovsky::Runs,
     still: Result<Still, String>,
     mm: Vec<(f64, Result<[f64; 3], String>)>,
     spheric: Vec<(f64, Result<[f64; 5], String>)>,
@@ -336,6 +275,7 @@ fn main() {
     let fine = args.iter().any(|a| a == "--fine");
     let cost_only = args.iter().any(|a| a == "--cost-only");
     let thesis_only = args.iter().any(|a| a == "--thesis-only");
+    let lobovsky_only = args.iter().any(|a| a == "--lobovsky-only");
     let out = args
         .iter()
         .position(|a| a == "--out")
@@ -345,6 +285,8 @@ fn main() {
                 "docs/validation-matrix-cost.md"
             } else if thesis_only {
                 "docs/validation-matrix-thesis.md"
+            } else if lobovsky_only {
+                "docs/validation-matrix-lobovsky.md"
             } else {
                 "docs/validation-matrix.md"
             })
@@ -367,6 +309,10 @@ fn main() {
     if thesis_only {
         return write(&out, &thesis::only_table(&sets, &command, only.is_some()));
     }
+    if lobovsky_only {
+        let table = lobovsky::only_table(&sets, fine, &command, only.is_some());
+        return write(&out, &table);
+    }
     let started = Instant::now();
     let rows: Vec<Row> = sets
         .par_iter()
@@ -379,10 +325,7 @@ fn main() {
             };
             Row {
                 name,
-                coarse: lobovsky("lobovsky_2d.toml", scheme, 1.0),
-                half: lobovsky("lobovsky_2d.toml", scheme, 2.0),
-                quarter: lobovsky("lobovsky_2d.toml", scheme, 4.0),
-                fine: fine.then(|| lobovsky("lobovsky_2d_fine.toml", scheme, 1.0)),
+                lobovsky: lobovsky::runs(scheme, fine),
                 still: still(scheme, 10.0),
                 mm: ratios
                     .iter()
@@ -407,7 +350,7 @@ fn main() {
         .filter(|r| r[0] <= 1.5)
         .map(|r| r[1])
         .fold(f64::NEG_INFINITY, f64::max);
-    let lobovsky_experiment = lobovsky_experiment();
+    let lobovsky_experiment = lobovsky::experiment();
     let mut t = String::new();
     let _ = writeln!(t, "# Validation matrix of the scheme option sets\n");
     let _ = writeln!(t, "Generated by `cargo run --release --example validation_matrix{}` ({:.0} s on this machine's 2 cores); do not edit by hand. The option sets are {} (`docs/method.md`); every run uses the runaway guard, and a trip is recorded instead of figures. Measures: `mps_core::signal` and `docs/validation.md`.\n", command, started.elapsed().as_secs_f64(), if only.is_some() { "those of `SchemeOptions::option_sets()` named after `--only`" } else { "`SchemeOptions::option_sets()`" });
@@ -418,73 +361,8 @@ fn main() {
         p1_impact,
         legacy_cost,
     ));
-    let _ = writeln!(
-        t,
-        "\n## Lobovsky et al. (2014), H = 0.3 m: wall sensors 1–4\n"
-    );
-    let each = |f: &dyn Fn(&SensorMeasures) -> String| {
-        lobovsky_experiment
-            .iter()
-            .map(f)
-            .collect::<Vec<_>>()
-            .join(" / ")
-    };
-    let _ = writeln!(t, "Fluctuation (1 ms bins minus their 11-bin centred mean, std over T ∈ [3.5, 5.5], / ρgH), plateau (mean over T ∈ [3.5, 5.5], / ρgH), impact T (first p > 0.2 ρgH). Experiment (event 5, the same code on its CSV): fluctuation {}, plateau {}, impact {}. Targets: fluctuation ≤ 0.1, plateau within 15 %, impact within 0.1; with Δt halved the fluctuation changes by < 20 % and the plateau by < 5 %.\n", each(&|m| format!("{:.4}", m.fluctuation)), each(&|m| format!("{:.3}", m.plateau)), each(&|m| m.impact.map_or("–".into(), |t| format!("{t:.3}"))));
-    let sensors = |m: &Result<Vec<SensorMeasures>, String>,
-                   f: &dyn Fn(&SensorMeasures) -> String| match m {
-        Ok(v) => v.iter().map(f).collect::<Vec<_>>().join(" / "),
-        Err(e) => trip(e),
-    };
-    let _ = writeln!(
-        t,
-        "| set | H/l0 | Δt | fluctuation | plateau | impact T |\n|---|---|---|---|---|---|"
-    );
-    for r in &rows {
-        let mut runs = vec![
-            ("30", "1 ms", &r.coarse),
-            ("30", "0.5 ms", &r.half),
-            ("30", "0.25 ms", &r.quarter),
-        ];
-        if let Some(f) = &r.fine {
-            runs.push(("60", "0.5 ms", f));
-        }
-        for (res, dt, m) in runs {
-            let _ = writeln!(
-                t,
-                "| {} | {res} | {dt} | {} | {} | {} |",
-                r.name,
-                sensors(m, &|s| format!("{:.3}", s.fluctuation)),
-                if m.is_ok() {
-                    sensors(m, &|s| format!("{:.3}", s.plateau))
-                } else {
-                    String::new()
-                },
-                if m.is_ok() {
-                    sensors(m, &|s| s.impact.map_or("–".into(), |x| format!("{x:.3}")))
-                } else {
-                    String::new()
-                },
-            );
-        }
-    }
-    let _ = writeln!(t, "\nΔt halved, change of sensor 1's fluctuation and plateau from 1 to 0.5 ms (the target), and from 0.5 to 0.25 ms (whether the figures converge in Δt):\n\n| set | fluctuation, 1 → 0.5 ms | plateau, 1 → 0.5 ms | fluctuation, 0.5 → 0.25 ms | plateau, 0.5 → 0.25 ms |\n|---|---|---|---|---|");
-    let change = |a: &Result<Vec<SensorMeasures>, String>,
-                  b: &Result<Vec<SensorMeasures>, String>,
-                  f: fn(&SensorMeasures) -> f64| match (a, b) {
-        (Ok(a), Ok(b)) => format!("{:+.1} %", 100.0 * (f(&b[0]) - f(&a[0])) / f(&a[0])),
-        _ => "–".into(),
-    };
-    for r in &rows {
-        let _ = writeln!(
-            t,
-            "| {} | {} | {} | {} | {} |",
-            r.name,
-            change(&r.coarse, &r.half, |m| m.fluctuation),
-            change(&r.coarse, &r.half, |m| m.plateau),
-            change(&r.half, &r.quarter, |m| m.fluctuation),
-            change(&r.half, &r.quarter, |m| m.plateau)
-        );
-    }
+    let lobovsky_rows: Vec<_> = (rows.iter()).map(|r| (r.name, &r.lobovsky)).collect();
+    t.push_str(&lobovsky::section(&lobovsky_rows, &lobovsky_experiment));
     let _ = writeln!(t, "\n## Still water (`cases/hydrostatic_2d.toml`, 10 s, 20 × 20 particles)\n\nTargets: max speed after 1 s < 0.05·sqrt(gH), bottom-row time-mean within 1 % of ρgh, noise (std over time of the bottom-row mean) ≤ 2 % of ρgH, surface drift < 0.2 l0. Spatial noise: the std over inner fluid particles of p − ρg(H − y), averaged over t ≥ 1 s, % of ρgH.\n\n| set | max speed after 1 s (limit) | bottom-row mean | noise | spatial noise | surface drift | mean n*/n⁰ − 1 (inner) |\n|---|---|---|---|---|---|---|");
     for r in &rows {
         match &r.still {

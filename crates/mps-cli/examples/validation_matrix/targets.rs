@@ -54,7 +54,7 @@ fn groups(
 ) -> Vec<Group> {
     let still = r.still.as_ref().ok();
     let s = |f: &dyn Fn(&Still) -> bool| still.map(f);
-    let halving = match (&r.coarse, &r.half) {
+    let halving = match (&r.lobovsky.coarse, &r.lobovsky.half) {
         (Ok(a), Ok(b)) => {
             let change = |f: &dyn Fn(&SensorMeasures) -> f64, limit: f64| {
                 Some(
@@ -89,8 +89,8 @@ fn groups(
                 ("drift < 0.2 l0", s(&|s| s.drift.abs() < 0.2)),
             ],
         },
-        lobovsky("Lobovsky 1 ms", &r.coarse, experiment),
-        lobovsky("Lobovsky 0.5 ms", &r.half, experiment),
+        lobovsky("Lobovsky 1 ms", &r.lobovsky.coarse, experiment),
+        lobovsky("Lobovsky 0.5 ms", &r.lobovsky.half, experiment),
         Group {
             name: "Δt halved",
             checks: halving,
