@@ -15,7 +15,7 @@ use crate::reduce;
 
 mod pressure_noise;
 pub use pressure_noise::{
-    bottom_pressure_deviations, bottom_pressure_noise, FLOOR_FIT_RADIUS, FLOOR_ROWS,
+    bottom_pressure_deviations, bottom_pressure_noise, FLOOR_FIT_RADIUS, FLOOR_ROWS, MIN_SPREAD,
 };
 
 /// The front rule's connectivity radius in l0: a fluid particle with another fluid particle this

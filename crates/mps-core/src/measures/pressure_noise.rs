@@ -19,7 +19,7 @@ pub const FLOOR_FIT_RADIUS: f64 = 2.1;
 /// covariance of their offsets (a mean over the neighbours) must be at least `(MIN_SPREAD l0²)^D`.
 /// Two rows of a lattice give about 0.4 l0⁴ in 2D; neighbours nearly on one line give a fit that
 /// extrapolates across it, and such a particle is not counted.
-const MIN_SPREAD: f64 = 0.05;
+pub const MIN_SPREAD: f64 = 0.05;
 
 /// For each particle, its pressure's deviation \[Pa\] from the least-squares linear fit
 /// `p ≈ a + g·(r − r_i)` of the pressures of its neighbours, evaluated at its own centre (`p_i − a`),
