@@ -24,10 +24,10 @@ pub const MIN_SPREAD: f64 = 0.05;
 /// For each particle, its pressure's deviation \[Pa\] from the least-squares linear fit
 /// `p ≈ a + g·(r − r_i)` of the pressures of its neighbours, evaluated at its own centre (`p_i − a`),
 /// or `None` where it is not counted. Counted are the fluid particles of the bottom `rows` rows:
-/// centres below `floor + (rows + ½) spacing` along the vertical axis `y` (axis 1, gravity's by
-/// default, as in 3D cases), `floor` being the
-/// height of the centres of the floor's top wall row. Their neighbours are the other such particles
-/// within `radius`; a particle needs at least `D + 1` of them, spread as [`MIN_SPREAD`] asks.
+/// centres below `floor + (rows + ½) spacing` along `y` (axis 1, the vertical of the default
+/// gravity in 2D and 3D), `floor` being the height of the centres of the floor's top wall row.
+/// Their neighbours are the other such particles within `radius`; a particle needs at least
+/// `D + 1` of them, spread as [`MIN_SPREAD`] asks.
 pub fn bottom_pressure_deviations<const D: usize>(
     particles: &Particles<D>,
     floor: f64,
