@@ -7,7 +7,6 @@ mod common;
 use mps_core::case::{Preset, SchemeOptions};
 use mps_core::measures::{
     self, column_height, front_position, kinetic_energy, max_fluid_speed, mechanical_energy,
-    FlowMeasures,
 };
 use mps_core::{ParticleKind, Simulation};
 
@@ -334,20 +333,21 @@ fn sector_surface_test_keeps_surrounded_particles_off_the_free_surface() {
 }
 
 /// The time mean, sampled every 10 steps up to `end`, of the thesis case's pressure noise along
-/// the floor with `preset` (the flow measures' `floor_pressure_noise`: the bottom 2 fluid rows,
+/// the floor with `preset` (`measures::floor_pressure_noise`: the bottom 2 fluid rows,
 /// each particle against the linear fit of its bottom-row neighbours within 2.1 l0), in ρgH₀.
-fn floor_pressure_noise(preset: Preset, end: f64) -> f64 {
+fn thesis_floor_noise(preset: Preset, end: f64) -> f64 {
     let case = common::with_scheme(
         &common::shipped_case("dam_break_2d.toml"),
         &SchemeOptions::preset(preset),
     );
     let case = common::with(&case, &[("time.end", end.into())]);
+    let (l0, tank) = (case.spacing(), &case.tanks()[0]);
     let mut sim = Simulation::<2>::from_case(&case);
     let mut samples = Vec::new();
     while !sim.finished() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
         if sim.statistics().steps % 10 == 0 {
-            samples.push(FlowMeasures::of(&sim, case.tanks().first()).floor_pressure_noise);
+            samples.push(measures::floor_pressure_noise(sim.particles(), tank, l0));
         }
     }
     samples.iter().sum::<f64>() / samples.len() as f64 / THESIS_HYDROSTATIC_PA
@@ -358,8 +358,8 @@ fn floor_pressure_noise(preset: Preset, end: f64) -> f64 {
 /// its measured figure plus a tenth of it.
 #[test]
 fn default_pressure_along_the_floor_is_less_noisy_than_legacy() {
-    let default = floor_pressure_noise(Preset::Default, 1.0);
-    let legacy = floor_pressure_noise(Preset::Legacy, 1.0);
+    let default = thesis_floor_noise(Preset::Default, 1.0);
+    let legacy = thesis_floor_noise(Preset::Legacy, 1.0);
     eprintln!(
         "thesis case to 1 s, pressure noise along the floor: default {:.2} %, legacy {:.2} % of ρgH₀",
         100.0 * default,

@@ -5,7 +5,7 @@
 use super::{case, cost, run, trip};
 use mps_core::case::SchemeOptions;
 use mps_core::measures::{
-    max_fluid_speed, mechanical_energy, FlowMeasures, FLOOR_FIT_RADIUS, FLOOR_ROWS,
+    floor_pressure_noise, max_fluid_speed, mechanical_energy, FLOOR_FIT_RADIUS, FLOOR_ROWS,
 };
 use mps_core::{ParticleKind, Simulation};
 use rayon::prelude::*;
@@ -30,6 +30,7 @@ pub struct Thesis {
 pub fn thesis(scheme: SchemeOptions) -> Result<Thesis, String> {
     let c = case("dam_break_2d.toml", scheme, &[]);
     let l0 = c.spacing();
+    let tank = &c.tanks()[0];
     let mut sim = Simulation::<2>::from_case(&c);
     let p = sim.particles();
     let fluid_y = (0..p.len())
@@ -52,7 +53,7 @@ pub fn thesis(scheme: SchemeOptions) -> Result<Thesis, String> {
             last = e;
         }
         if s.step_count() % SAMPLE_STEPS == 0 {
-            let sample = FlowMeasures::of(s, c.tanks().first()).floor_pressure_noise;
+            let sample = floor_pressure_noise(s.particles(), tank, l0);
             noise.extend(Some(sample).filter(|n| n.is_finite()));
         }
     }) {
@@ -68,7 +69,7 @@ pub fn thesis(scheme: SchemeOptions) -> Result<Thesis, String> {
 
 /// What the table says of the measures.
 fn preamble() -> String {
-    format!("Targets: finite, max speed ≤ 9.39 m/s, mechanical energy not rising. Pressure noise along the floor: the particle-to-particle noise of the fluid's bottom {FLOOR_ROWS} rows, the root mean square over their particles of `p_i` less the least-squares linear fit of the pressures of the bottom-row particles within {FLOOR_FIT_RADIUS} l0 around it, evaluated at its centre (`mps_core::measures::bottom_pressure_noise`, the flow measures' `floor_pressure_noise`: a linear field, the hydrostatic gradient across the rows included, reads 0), sampled every {SAMPLE_STEPS} steps over the run, its time mean in % of ρgH₀ (H₀ = 0.5 m, the column's height); no target.")
+    format!("Targets: finite, max speed ≤ 9.39 m/s, mechanical energy not rising. Pressure noise along the floor: the particle-to-particle noise of the fluid's bottom {FLOOR_ROWS} rows, the root mean square over their particles of `p_i` less the least-squares linear fit of the pressures of the bottom-row particles within {FLOOR_FIT_RADIUS} l0 around it, evaluated at its centre (`mps_core::measures::floor_pressure_noise`, a column of the diagnostics CSV: a linear field, the hydrostatic gradient across the rows included, reads 0), sampled every {SAMPLE_STEPS} steps over the run, its time mean in % of ρgH₀ (H₀ = 0.5 m, the column's height); no target.")
 }
 
 /// One table row: the thesis measures of set `name`, then `extra` cells.

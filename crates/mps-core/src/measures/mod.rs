@@ -15,7 +15,8 @@ use crate::reduce;
 
 mod pressure_noise;
 pub use pressure_noise::{
-    bottom_pressure_deviations, bottom_pressure_noise, FLOOR_FIT_RADIUS, FLOOR_ROWS, MIN_SPREAD,
+    bottom_pressure_deviations, bottom_pressure_noise, floor_pressure_noise, FLOOR_FIT_RADIUS,
+    FLOOR_ROWS, MIN_SPREAD,
 };
 
 /// The front rule's connectivity radius in l0: a fluid particle with another fluid particle this
@@ -245,9 +246,8 @@ pub struct FlowMeasures {
     pub max_speed: f64,
     /// `|n* − n⁰|/n⁰` over inner fluid of the last step.
     pub density_error: DensityError,
-    /// The particle-to-particle pressure noise along the floor \[Pa\]: [`bottom_pressure_noise`]
-    /// of the [`FLOOR_ROWS`] fluid rows above the floor, fit radius [`FLOOR_FIT_RADIUS`] l0 (NaN
-    /// without a tank, or with no particle counted).
+    /// The particle-to-particle pressure noise along the floor \[Pa\] ([`floor_pressure_noise`];
+    /// NaN without a tank).
     pub floor_pressure_noise: f64,
 }
 
@@ -268,14 +268,12 @@ impl FlowMeasures {
     ) -> Self {
         let l0 = p.spacing;
         let rows = tank.map(|t| t.inner_wall_rows(l0));
-        let (front, column_height, floor_pressure_noise) = match rows {
+        let (front, column_height) = match rows {
             Some(rows) => (
                 front_position(s, CONNECTIVITY_RADIUS * l0, rows[0].0),
                 column_height(s, CONNECTIVITY_RADIUS * l0, l0, rows[0].0, rows[1].0),
-                bottom_pressure_noise(s, rows[1].0, FLOOR_ROWS, l0, FLOOR_FIT_RADIUS * l0)
-                    .unwrap_or(f64::NAN),
             ),
-            None => (f64::NAN, f64::NAN, f64::NAN),
+            None => (f64::NAN, f64::NAN),
         };
         FlowMeasures {
             front,
@@ -284,7 +282,7 @@ impl FlowMeasures {
             mechanical_energy: mechanical_energy(s, p.density, l0, &p.gravity),
             max_speed: max_fluid_speed(s),
             density_error: density_error(s, p.reference.n0_density),
-            floor_pressure_noise,
+            floor_pressure_noise: tank.map_or(f64::NAN, |t| floor_pressure_noise(s, t, l0)),
         }
     }
 }

@@ -5,6 +5,7 @@
 //! impact, is linear over a neighbourhood and leaves no deviation; what remains is the scatter from
 //! one particle to the next, the noise a probe or a plot of the field shows.
 
+use crate::case::Tank;
 use crate::neighbours::{CellGrid, NeighbourList};
 use crate::particles::{ParticleKind, Particles, Vector};
 use crate::pressure::gradient::determinant;
@@ -82,6 +83,24 @@ pub fn bottom_pressure_noise<const D: usize>(
     let (count, squares) =
         (deviations.iter().flatten()).fold((0usize, 0.0), |(n, s), d| (n + 1, s + d * d));
     (count > 0).then(|| (squares / count as f64).sqrt())
+}
+
+/// [`bottom_pressure_noise`] \[Pa\] of the [`FLOOR_ROWS`] fluid rows above `tank`'s floor, fit
+/// radius [`FLOOR_FIT_RADIUS`] l0; NaN when no particle is counted.
+pub fn floor_pressure_noise<const D: usize>(
+    particles: &Particles<D>,
+    tank: &Tank,
+    spacing: f64,
+) -> f64 {
+    let floor = tank.inner_wall_rows(spacing)[1].0;
+    bottom_pressure_noise(
+        particles,
+        floor,
+        FLOOR_ROWS,
+        spacing,
+        FLOOR_FIT_RADIUS * spacing,
+    )
+    .unwrap_or(f64::NAN)
 }
 
 #[cfg(test)]
