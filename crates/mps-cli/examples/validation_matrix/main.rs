@@ -265,6 +265,14 @@ struct Row {
     cost: Option<f64>,
 }
 
+/// The parts the matrix can write alone: each one's flag, and its name in its default file,
+/// `docs/validation-matrix-<name>.md`.
+const PARTS: [(&str, &str); 3] = [
+    ("--cost-only", "cost"),
+    ("--thesis-only", "thesis"),
+    ("--lobovsky-only", "lobovsky"),
+];
+
 fn trip(e: &str) -> String {
     let e = e.split(" (set `[guard]`").next().unwrap_or(e);
     format!("stopped: {}", e.replace("the run has blown up: ", ""))
@@ -273,23 +281,18 @@ fn trip(e: &str) -> String {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let fine = args.iter().any(|a| a == "--fine");
-    let cost_only = args.iter().any(|a| a == "--cost-only");
-    let thesis_only = args.iter().any(|a| a == "--thesis-only");
-    let lobovsky_only = args.iter().any(|a| a == "--lobovsky-only");
+    let part = PARTS
+        .iter()
+        .find(|(flag, _)| args.iter().any(|a| a == flag))
+        .map(|&(_, part)| part);
     let out = args
         .iter()
         .position(|a| a == "--out")
         .map(|k| PathBuf::from(&args[k + 1]))
         .unwrap_or_else(|| {
-            root().join(if cost_only {
-                "docs/validation-matrix-cost.md"
-            } else if thesis_only {
-                "docs/validation-matrix-thesis.md"
-            } else if lobovsky_only {
-                "docs/validation-matrix-lobovsky.md"
-            } else {
-                "docs/validation-matrix.md"
-            })
+            root().join(part.map_or("docs/validation-matrix.md".into(), |p| {
+                format!("docs/validation-matrix-{p}.md")
+            }))
         });
     let only: Option<Vec<String>> = args
         .iter()
@@ -303,15 +306,14 @@ fn main() {
         Some(a) => format!(" -- {}", a.join(" ")),
         None => String::new(),
     };
-    if cost_only {
-        return write(&out, &cost::table(&sets, &command, only.is_some()));
-    }
-    if thesis_only {
-        return write(&out, &thesis::only_table(&sets, &command, only.is_some()));
-    }
-    if lobovsky_only {
-        let table = lobovsky::only_table(&sets, fine, &command, only.is_some());
-        return write(&out, &table);
+    let picked = only.is_some();
+    match part {
+        Some("cost") => return write(&out, &cost::table(&sets, &command, picked)),
+        Some("thesis") => return write(&out, &thesis::only_table(&sets, &command, picked)),
+        Some("lobovsky") => {
+            return write(&out, &lobovsky::only_table(&sets, fine, &command, picked));
+        }
+        _ => {}
     }
     let started = Instant::now();
     let rows: Vec<Row> = sets
