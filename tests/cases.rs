@@ -481,6 +481,13 @@ fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
         ),
         "{text}"
     );
+    assert!(!text.contains("warning"), "{text}");
+    let huge = set(&[r#"time.step={kind="fixed",dt=1e6}"#]).unwrap();
+    assert!(
+        huge.contains("Courant number u Δt/l0 = 3.13e8 at")
+            && huge.contains("warning: time.step.dt = 1000000 s is a Courant number"),
+        "{huge}"
+    );
     let adaptive = set(&[r#"time.step={kind="adaptive",max_dt=0.001}"#]).unwrap();
     assert!(!adaptive.contains("Courant number"), "{adaptive}");
     let error = set(&["limits.memory_gib=0.0001"]).unwrap_err();

@@ -186,6 +186,9 @@ fn run_simulation<const D: usize>(
         stop: options.stop.as_deref(),
         ..Default::default()
     };
+    if let Some(warning) = sim.courant_warning() {
+        eprintln!("warning: {warning}");
+    }
     let first_step = sim.step_count();
     let mut observers = output.observers::<D>();
     observers.push(&mut progress);
@@ -263,6 +266,16 @@ fn short(x: f64) -> String {
     match text {
         "-0" => "0".to_owned(),
         t => t.to_owned(),
+    }
+}
+
+/// `x` to three decimals, or to three significant digits in scientific notation when that would
+/// show too few or too many digits.
+fn three_decimals(x: f64) -> String {
+    if x != 0.0 && !(1e-3..1e4).contains(&x.abs()) {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.3}")
     }
 }
 
@@ -362,8 +375,12 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     if let Some(courant) = sim.time_step().courant_number(speed, p.spacing) {
         let _ = writeln!(
             t,
-            "  Courant number u Δt/l0 = {courant:.3} at the free-fall speed sqrt(2 g H₀) = {speed:.3} m/s"
+            "  Courant number u Δt/l0 = {} at the free-fall speed sqrt(2 g H₀) = {speed:.3} m/s",
+            three_decimals(courant)
         );
+    }
+    if let Some(warning) = sim.courant_warning() {
+        let _ = writeln!(t, "  warning: {warning}");
     }
     let _ = writeln!(
         t,

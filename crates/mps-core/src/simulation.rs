@@ -265,6 +265,14 @@ impl<const D: usize> Simulation<D> {
         self.time_step
     }
 
+    /// The warning for a fixed step above a Courant number of one at the free-fall speed
+    /// ([`TimeStepping::courant_warning`], [`crate::run::free_fall_speed`]).
+    pub fn courant_warning(&self) -> Option<String> {
+        let p = &self.parameters;
+        let speed = crate::run::free_fall_speed(&self.particles, &p.gravity, p.spacing);
+        self.time_step.courant_warning(speed, p.spacing)
+    }
+
     /// End time \[s\].
     pub fn end_time(&self) -> f64 {
         self.end_time

@@ -1,5 +1,9 @@
 //! Time-step control: fixed (the book) or adaptive by Courant number and viscous limit.
 
+/// The Courant number `u Δt/l0` above which a fixed step is warned about
+/// ([`TimeStepping::courant_warning`]).
+pub const COURANT_WARNING: f64 = 1.0;
+
 /// How each step's `Δt` is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TimeStepping {
@@ -28,6 +32,23 @@ impl TimeStepping {
             TimeStepping::Fixed { dt } => Some(speed * dt / spacing),
             TimeStepping::Adaptive { .. } => None,
         }
+    }
+
+    /// The warning for a fixed step whose Courant number at `speed` exceeds
+    /// [`COURANT_WARNING`]: at that speed a particle moves past the neighbours its pressure acts
+    /// through within one step. `None` for a smaller number and for an adaptive step.
+    pub fn courant_warning(&self, speed: f64, spacing: f64) -> Option<String> {
+        let courant = self.courant_number(speed, spacing)?;
+        let TimeStepping::Fixed { dt } = *self else {
+            return None;
+        };
+        (courant > COURANT_WARNING).then(|| {
+            format!(
+                "time.step.dt = {dt} s is a Courant number u Δt/l0 above {COURANT_WARNING}: \
+                 at {speed:.3} m/s a particle moves more than a spacing per step, past the \
+                 neighbours its pressure acts through; shorten dt"
+            )
+        })
     }
 
     /// `Δt` for a step starting with fluid speed `max_speed`, with `remaining` seconds to the end:
@@ -91,6 +112,24 @@ mod tests {
             viscous: 0.125,
         };
         assert_eq!(adaptive.courant_number(3.0, 0.01), None);
+    }
+
+    #[test]
+    fn a_fixed_step_above_a_courant_number_of_one_is_warned_about() {
+        let warning = |dt: f64| TimeStepping::Fixed { dt }.courant_warning(3.0, 0.01);
+        assert_eq!(warning(1e-3), None);
+        assert_eq!(warning(0.01 / 3.0), None);
+        let text = warning(0.01).unwrap();
+        assert!(
+            text.contains("time.step.dt = 0.01 s") && text.contains("3.000 m/s"),
+            "{text}"
+        );
+        let adaptive = TimeStepping::Adaptive {
+            max_dt: 1.0,
+            courant: 0.2,
+            viscous: 0.125,
+        };
+        assert_eq!(adaptive.courant_warning(3.0, 0.01), None);
     }
 
     #[test]
