@@ -11,6 +11,7 @@ import textwrap
 import threading
 import time
 import tomllib
+import warnings
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -205,9 +206,22 @@ def test_bad_case_files_raise_case_error_naming_key_value_and_reason(path):
 
 def test_a_blown_up_run_raises_run_error():
     case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace({"time.step.dt": 0.01})
+    with pytest.warns(UserWarning, match="Courant"):
+        sim = mps.Simulation(case, threads=1)
     with pytest.raises(mps.RunError) as blown:
-        mps.Simulation(case, threads=1).run()
+        sim.run()
     assert "blown up" in blown.value.reason and blown.value.step > 0
+
+
+def test_a_step_above_a_courant_number_of_one_is_warned_about_as_by_the_cli():
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mps.Simulation(case, threads=1)
+    with pytest.warns(UserWarning) as warned:
+        mps.Simulation(case.replace({"time.step.dt": 0.004}), threads=1)
+    (message,) = [str(w.message) for w in warned]
+    assert message.startswith("time.step.dt = 0.004 s is a Courant number"), message
 
 
 def test_callback_is_called_and_its_exception_stops_the_run():

@@ -75,10 +75,16 @@ impl PySimulation {
 impl PySimulation {
     #[new]
     #[pyo3(signature = (case, threads = None))]
-    fn new(case: &PyCase, threads: Option<usize>) -> PyResult<Self> {
+    fn new(py: Python<'_>, case: &PyCase, threads: Option<usize>) -> PyResult<Self> {
         let pool = thread_pool(threads)?;
         let case = case.inner.clone();
         let inner = pool.install(|| DynSimulation::from_case(&case));
+        if let Some(warning) = with_simulation!(&inner, s => s.courant_warning()) {
+            let message = std::ffi::CString::new(warning)
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+            PyErr::warn(py, &category, &message, 1)?;
+        }
         Ok(PySimulation {
             case,
             inner,
