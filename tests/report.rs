@@ -4,7 +4,7 @@
 
 mod common;
 
-use mps_cli::report::{run, ReportOptions};
+use mps_cli::report::{run, section, ReportOptions, SECTIONS};
 
 /// Pixels that are neither white, black nor grey (the curves, markers, snapshot colours).
 fn coloured_pixels(path: &std::path::Path) -> usize {
@@ -33,6 +33,7 @@ fn the_short_report_has_every_section_figure_and_plot() {
     .unwrap();
     let names: Vec<&str> = sections.iter().map(|s| s.name).collect();
     assert_eq!(names, ["martin-moyce", "still-water", "lobovsky", "thesis"]);
+    assert_eq!(names, SECTIONS[..4]);
     let page = std::fs::read_to_string(common::root().join("docs/validation.md")).unwrap();
     for s in &sections {
         assert!(!s.markdown.trim().is_empty(), "{}", s.name);
@@ -53,5 +54,16 @@ fn the_short_report_has_every_section_figure_and_plot() {
             );
         }
     }
+    let options = ReportOptions {
+        root: common::root(),
+        out: out.clone(),
+        runs: out.join("runs"),
+        short: true,
+    };
+    let unknown = section(&options, "lobovski").unwrap_err().to_string();
+    assert!(
+        unknown.contains("\"lobovski\"") && unknown.contains("\"spheric\""),
+        "{unknown}"
+    );
     std::fs::remove_dir_all(out).unwrap();
 }

@@ -22,10 +22,11 @@ fn row(label: &str, measures: &[SensorMeasures]) -> String {
         measures.iter().map(f).collect::<Vec<_>>().join(" / ")
     };
     format!(
-        "| {label} | {} | {} | {} |\n",
+        "| {label} | {} | {} | {} | {} |\n",
         join(&|m| cell(m.fluctuation, 4)),
         join(&|m| cell(m.plateau, 3)),
         join(&|m| cell(m.impact.unwrap_or(f64::NAN), 3)),
+        join(&|m| cell(m.peak.map_or(f64::NAN, |(_, p)| p), 2)),
     )
 }
 
@@ -52,8 +53,10 @@ pub(super) fn section(options: &ReportOptions) -> anyhow::Result<Section> {
             SensorMeasures::of(&times, &p, density, g, HEIGHT)
         })
         .collect();
-    let mut table =
-        String::from("| run | fluctuation / ρgH | plateau / ρgH | impact T |\n|---|---|---|---|\n");
+    let mut table = String::from(
+        "| run | fluctuation / ρgH | plateau / ρgH | impact T | first peak / ρgH |\n\
+         |---|---|---|---|---|\n",
+    );
     table.push_str(&row("experiment", &measured));
     // The experiment's curves (T, p/ρgH), then each run's: the table of other work and the plots.
     let experiment_curves = SENSORS.map(|(_, k)| {
@@ -148,7 +151,9 @@ pub(super) fn section(options: &ReportOptions) -> anyhow::Result<Section> {
         "Sensors 1 / 2 / 3 / 4 on the impact wall's face, 3, 15, 30 and 80 mm above the floor face, \
          from the pressure series. Fluctuation: 1 ms bins minus their centred 11-bin mean, std \
          over T ∈ [{}, {}]; plateau: the mean over the same window; impact: the first T with \
-         p > 0.2 ρgH (`mps_core::signal`, the same code on the experiment's CSV).\n\n{table}\n\
+         p > 0.2 ρgH; first peak: the largest value within 0.2 in T after the impact, reported, \
+         not a target (one event's peak scatters widely between repetitions) \
+         (`mps_core::signal`, the same code on the experiment's CSV).\n\n{table}\n\
          The same heights in other work on this dam break in 2D proportions (column 2H × H, tank \
          5.366 H; H = 0.6 m, sensors at y/H = 0.01, 0.05, 0.10, 0.267 as Lobovsky's), digitized \
          curves in `tests/data/` averaged over time (`mps_core::signal::time_mean`), and when \

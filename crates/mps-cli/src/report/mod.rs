@@ -52,20 +52,37 @@ pub struct Section {
     pub figures: Vec<(String, f64)>,
 }
 
+/// The sections' block names, in the order [`run`] runs them (the short report leaves out the
+/// last, SPHERIC Test 2).
+pub const SECTIONS: [&str; 5] = [
+    "martin-moyce",
+    "still-water",
+    "lobovsky",
+    "thesis",
+    "spheric",
+];
+
 /// Runs every section.
 pub fn run(options: &ReportOptions) -> anyhow::Result<Vec<Section>> {
+    let count = if options.short { 4 } else { SECTIONS.len() };
+    SECTIONS[..count]
+        .iter()
+        .map(|name| section(options, name))
+        .collect()
+}
+
+/// Runs the section whose block is `name` (one of [`SECTIONS`]).
+pub fn section(options: &ReportOptions, name: &str) -> anyhow::Result<Section> {
     std::fs::create_dir_all(&options.out)
         .with_context(|| format!("cannot create {}", options.out.display()))?;
-    let mut sections = vec![
-        martin_moyce::section(options)?,
-        still_water::section(options)?,
-        lobovsky::section(options)?,
-        thesis::section(options)?,
-    ];
-    if !options.short {
-        sections.push(spheric::section(options)?);
+    match name {
+        "martin-moyce" => martin_moyce::section(options),
+        "still-water" => still_water::section(options),
+        "lobovsky" => lobovsky::section(options),
+        "thesis" => thesis::section(options),
+        "spheric" => spheric::section(options),
+        other => anyhow::bail!("no report section {other:?}: expected one of {SECTIONS:?}"),
     }
-    Ok(sections)
 }
 
 impl ReportOptions {
