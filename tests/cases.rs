@@ -678,6 +678,24 @@ fn a_used_output_folder_is_refused_unless_overwritten_and_never_shared_by_two_ru
         "{refused}"
     );
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
+    // So is a folder that cannot be made (here: below that file).
+    let below_file = file.join("out");
+    assert_eq!(
+        cli(&[
+            long.to_str().unwrap(),
+            "--output",
+            below_file.to_str().unwrap()
+        ]),
+        2
+    );
+    let refused = refusal(&below_file);
+    assert!(
+        refused.starts_with(&format!(
+            "output folder {}: cannot create it: ",
+            below_file.display()
+        )),
+        "{refused}"
+    );
     // --overwrite removes the previous run's files first: a shorter run leaves none of its frames.
     let short = write_case(&dir, GOOD);
     let short_args = [

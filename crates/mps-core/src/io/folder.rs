@@ -68,13 +68,13 @@ impl OutputFolder {
         if folder.exists() && !folder.is_dir() {
             return Err(refuse("it is a file, not a folder".into()));
         }
-        std::fs::create_dir_all(folder).map_err(io)?;
+        std::fs::create_dir_all(folder).map_err(|e| refuse(format!("cannot create it: {e}")))?;
         let lock = std::fs::OpenOptions::new()
             .create(true)
             .truncate(false)
             .write(true)
             .open(folder.join(LOCK))
-            .map_err(io)?;
+            .map_err(|e| refuse(format!("cannot write into it: {e}")))?;
         match lock.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
