@@ -379,7 +379,7 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
             three_decimals(courant)
         );
     }
-    if let Some(warning) = sim.courant_warning() {
+    if let Some(warning) = sim.time_step().courant_warning(speed, p.spacing) {
         let _ = writeln!(t, "  warning: {warning}");
     }
     let _ = writeln!(
