@@ -24,13 +24,13 @@ fn coloured_pixels(path: &std::path::Path) -> usize {
 fn the_short_report_has_every_section_figure_and_plot() {
     let out = std::env::temp_dir().join(format!("mps_report_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let sections = run(&ReportOptions {
+    let options = ReportOptions {
         root: common::root(),
         out: out.clone(),
         runs: out.join("runs"),
         short: true,
-    })
-    .unwrap();
+    };
+    let sections = run(&options).unwrap();
     let names: Vec<&str> = sections.iter().map(|s| s.name).collect();
     assert_eq!(names, ["martin-moyce", "still-water", "lobovsky", "thesis"]);
     assert_eq!(names, SECTIONS[..4]);
@@ -54,12 +54,6 @@ fn the_short_report_has_every_section_figure_and_plot() {
             );
         }
     }
-    let options = ReportOptions {
-        root: common::root(),
-        out: out.clone(),
-        runs: out.join("runs"),
-        short: true,
-    };
     let unknown = section(&options, "lobovski").unwrap_err().to_string();
     assert!(
         unknown.contains("\"lobovski\"") && unknown.contains("\"spheric\""),
