@@ -69,9 +69,10 @@ fn main() -> anyhow::Result<()> {
     if short {
         arguments.insert(0, "--short".into());
     }
-    let command = match arguments.is_empty() {
-        true => String::new(),
-        false => format!(" -- {}", arguments.join(" ")),
+    let command = if arguments.is_empty() {
+        String::new()
+    } else {
+        format!(" -- {}", arguments.join(" "))
     };
     let span = match only.len() {
         0 => "the whole report",
