@@ -37,7 +37,7 @@
 //! fixed wall particles the fluid particle's tangential velocity, and the normals from the wall
 //! particles' distribution, is this code's.
 
-use crate::neighbours::NeighbourList;
+use crate::neighbours::{Cutoff, NeighbourList};
 use crate::operators::Kernel;
 use crate::particles::{ParticleKind, Vector};
 use rayon::prelude::*;
@@ -89,6 +89,9 @@ pub enum WallMotion {
     FreeSlip,
 }
 
+/// The neighbours gathered at a time by [`add_artificial_viscosity`].
+const BLOCK: usize = 64;
+
 fn unit_factor() -> f64 {
     1.0
 }
@@ -122,37 +125,44 @@ pub fn add_artificial_viscosity<const D: usize>(
     };
     let h = 0.5 * kernel.radius;
     let (q_scale, eta2) = (alpha * density * sound_speed * h, 0.01 * h * h);
+    let cutoff = Cutoff::new(kernel.radius);
     out.par_iter_mut().enumerate().for_each(|(i, a)| {
         if kind[i] != ParticleKind::Fluid {
             return;
         }
         let mut sum = Vector::<D>::zeros();
-        for &j in neighbours.of(i) {
-            let j = j as usize;
-            if !kind[j].has_pressure() {
-                continue;
+        // The pairs that act (approaching, within the radius, with a pressure-carrying
+        // neighbour), gathered block by block without a branch, as `extend_where` does: about
+        // half the listed pairs separate and a third lie beyond the radius, tests a branch
+        // would mispredict, and the divisions are then spent on the acting pairs alone.
+        let mut acting = [(0_usize, 0.0, 0.0); BLOCK];
+        for block in neighbours.of(i).chunks(BLOCK) {
+            let mut count = 0;
+            for &j in block {
+                let j = j as usize;
+                let r_ij = position[j] - position[i];
+                // With r_ij = r_j − r_i here, u_ij·(r_i − r_j) = (u_j − u_i)·r_ij.
+                let (u_j, factor) = match (kind[j], walls) {
+                    (ParticleKind::Fluid, _) => (velocity[j], 1.0),
+                    (_, WallMotion::NoSlip) => (Vector::zeros(), boundary_factor),
+                    (_, WallMotion::FreeSlip) => {
+                        let (u, n) = (velocity[i], wall_normal[j]);
+                        (u - n * n.dot(&u), boundary_factor)
+                    }
+                };
+                let approach = (u_j - velocity[i]).dot(&r_ij);
+                acting[count] = (j, approach, factor);
+                // `&`, not `&&`: the tests are evaluated, not branched on.
+                let inside = cutoff.contains(r_ij.norm_squared());
+                count += usize::from(kind[j].has_pressure() & (approach < 0.0) & inside);
             }
-            let r_ij = position[j] - position[i];
-            // With r_ij = r_j − r_i here, u_ij·(r_i − r_j) = (u_j − u_i)·r_ij.
-            let (u_j, factor) = match (kind[j], walls) {
-                (ParticleKind::Fluid, _) => (velocity[j], 1.0),
-                (_, WallMotion::NoSlip) => (Vector::zeros(), boundary_factor),
-                (_, WallMotion::FreeSlip) => {
-                    let (u, n) = (velocity[i], wall_normal[j]);
-                    (u - n * n.dot(&u), boundary_factor)
-                }
-            };
-            let approach = (u_j - velocity[i]).dot(&r_ij);
-            if approach >= 0.0 {
-                continue;
+            for &(j, approach, factor) in &acting[..count] {
+                let r_ij = position[j] - position[i];
+                let distance2 = r_ij.norm_squared();
+                let distance = distance2.sqrt();
+                let q = -factor * q_scale * approach / (distance2 + eta2);
+                sum += r_ij * (q * kernel.weight.derivative(distance, kernel.radius) / distance);
             }
-            let distance2 = r_ij.norm_squared();
-            let distance = distance2.sqrt();
-            if distance >= kernel.radius {
-                continue;
-            }
-            let q = -factor * q_scale * approach / (distance2 + eta2);
-            sum += r_ij * (q * kernel.weight.derivative(distance, kernel.radius) / distance);
         }
         *a += sum / (density * k);
     });
