@@ -132,9 +132,9 @@ pub fn add_artificial_viscosity<const D: usize>(
         }
         let mut sum = Vector::<D>::zeros();
         // The pairs that act (approaching, within the radius, with a pressure-carrying
-        // neighbour), gathered block by block without a branch, as `extend_where` does: about
-        // half the listed pairs separate and a third lie beyond the radius, tests a branch
-        // would mispredict, and the divisions are then spent on the acting pairs alone.
+        // neighbour), gathered block by block without a branch, as `extend_where` does: whether
+        // a listed pair approaches follows no pattern a branch predictor learns, and the
+        // divisions are then spent on the acting pairs alone.
         let mut acting = [(0_usize, 0.0, 0.0); BLOCK];
         for block in neighbours.of(i).chunks(BLOCK) {
             let mut count = 0;
@@ -295,6 +295,75 @@ mod tests {
             &mut out,
         );
         assert_eq!(out, vec![x(1.0); 2]);
+    }
+
+    /// On jittered fluid, wall and dummy particles with random velocities and a list that reaches
+    /// beyond the kernel's radius (as a Verlet list's skin does) and holds more than one block of
+    /// neighbours, the acceleration is, bit for bit, the plain loop over the list that skips the
+    /// pairs that do not act.
+    fn gathered_pairs_equal_the_plain_loop<const D: usize>(half: i32, list_radius: f64) {
+        let mut random = uniform_noise(11);
+        let (mut position, _, _) = lattice::<D>(half);
+        for r in &mut position {
+            *r += Vector::<D>::from_fn(|_, _| 0.4 * L0 * random());
+        }
+        let kinds = [
+            ParticleKind::Fluid,
+            ParticleKind::Fluid,
+            ParticleKind::Wall,
+            ParticleKind::DummyWall,
+        ];
+        let kind: Vec<ParticleKind> = (0..position.len()).map(|i| kinds[i % 4]).collect();
+        let velocity: Vec<Vector<D>> = (0..position.len())
+            .map(|_| Vector::<D>::from_fn(|_, _| random()))
+            .collect();
+        let list = brute_force(&position, &vec![true; position.len()], list_radius);
+        assert!((0..position.len()).any(|i| list.of(i).len() > 2 * BLOCK));
+        let mut got = vec![Vector::<D>::zeros(); position.len()];
+        add_artificial_viscosity(
+            MODEL,
+            &position,
+            &velocity,
+            &kind,
+            &[],
+            &list,
+            kernel(),
+            2.5,
+            RHO,
+            &mut got,
+        );
+        let (radius, h) = (kernel().radius, 0.5 * kernel().radius);
+        let (q_scale, eta2) = (0.01 * RHO * 20.0 * h, 0.01 * h * h);
+        for i in (0..position.len()).filter(|&i| kind[i] == ParticleKind::Fluid) {
+            let mut sum = Vector::<D>::zeros();
+            for &j in list.of(i) {
+                let j = j as usize;
+                let u_j = match kind[j] {
+                    ParticleKind::Fluid => velocity[j],
+                    ParticleKind::Wall => Vector::zeros(),
+                    _ => continue,
+                };
+                let r_ij = position[j] - position[i];
+                let approach = (u_j - velocity[i]).dot(&r_ij);
+                let distance = r_ij.norm_squared().sqrt();
+                if approach >= 0.0 || distance >= radius {
+                    continue;
+                }
+                let q = -1.0 * q_scale * approach / (r_ij.norm_squared() + eta2);
+                sum += r_ij * (q * kernel().weight.derivative(distance, radius) / distance);
+            }
+            assert_eq!(got[i], sum / (RHO * 2.5), "particle {i}");
+        }
+    }
+
+    #[test]
+    fn gathered_pairs_equal_the_plain_loop_2d() {
+        gathered_pairs_equal_the_plain_loop::<2>(8, 7.0 * L0);
+    }
+
+    #[test]
+    fn gathered_pairs_equal_the_plain_loop_3d() {
+        gathered_pairs_equal_the_plain_loop::<3>(3, 4.0 * L0);
     }
 
     #[test]
