@@ -349,7 +349,7 @@ mod tests {
                 if approach >= 0.0 || distance >= radius {
                     continue;
                 }
-                let q = -1.0 * q_scale * approach / (r_ij.norm_squared() + eta2);
+                let q = -q_scale * approach / (r_ij.norm_squared() + eta2);
                 sum += r_ij * (q * kernel().weight.derivative(distance, radius) / distance);
             }
             assert_eq!(got[i], sum / (RHO * 2.5), "particle {i}");
