@@ -3,6 +3,7 @@
 use super::file::*;
 use super::geometry::{self, FluidBlock, FluidOverWall, Obstacle, Solids, Tank};
 use super::scheme_options::SchemeOptions;
+use super::tables;
 use super::Case;
 use crate::artificial_viscosity::{ArtificialViscosity, WallMotion};
 use crate::error::CaseError;
@@ -232,16 +233,14 @@ fn scheme(file: &SchemeFile) -> Result<SchemeOptions, CaseError> {
         }
         s.bulk_viscosity = bulk;
     }
-    if s.bulk_viscosity != BulkViscosity::None {
-        let key = "scheme.bulk_viscosity";
-        let value = s.bulk_viscosity;
-        if !matches!(s.source, SourceTerm::NumberDensity { .. }) {
-            return Err(CaseError::invalid(
-                key,
-                value,
-                format!("needs scheme.source = {{ kind = \"number_density\" }} (it is {:?}): the bulk viscosity is defined on the number-density source's sound speed; with this source set scheme.bulk_viscosity = {{ kind = \"none\" }}", s.source),
-            ));
-        }
+    if s.bulk_viscosity != BulkViscosity::None
+        && !matches!(s.source, SourceTerm::NumberDensity { .. })
+    {
+        return Err(CaseError::Invalid {
+            key: "scheme.bulk_viscosity".into(),
+            value: tables::inline(&s.bulk_viscosity),
+            reason: format!("needs scheme.source = {{ kind = \"number_density\" }} (it is {}): the bulk viscosity is defined on the number-density source's sound speed; with this source set scheme.bulk_viscosity = {{ kind = \"none\" }}", tables::inline(&s.source)),
+        });
     }
     Ok(s)
 }

@@ -13,6 +13,12 @@ fn value(option: &impl serde::Serialize) -> Value {
     Value::try_from(option).expect("scheme options serialise to TOML")
 }
 
+/// An option as a case file writes it, e.g. `{ kind = "implicit", crossing_times = 1.0 }` (for
+/// messages).
+pub(super) fn inline(option: &impl serde::Serialize) -> String {
+    super::shown(&value(option))
+}
+
 fn pair(entries: [(&str, Value); 3]) -> Value {
     Value::Table(
         entries
