@@ -1,7 +1,7 @@
 //! Running and checking cases.
 
 use crate::progress::Progress;
-use mps_core::case::Case;
+use mps_core::case::{short, Case};
 use mps_core::io::{CaseOutput, RunRecord};
 use mps_core::pressure::Solver;
 use mps_core::run::{RunControl, StopReason};
@@ -256,17 +256,6 @@ pub fn check(case_path: &Path, set: &[String]) -> anyhow::Result<String> {
     let case = read_case(case_path, set)?;
     let simulation = DynSimulation::from_case(&case);
     Ok(with_simulation!(&simulation, sim => describe(&case, sim)))
-}
-
-/// `x` to 12 decimals with trailing zeros dropped: lengths derived from `l0` print as the user
-/// would write them (`0.031`, not `0.031000000000000003`).
-fn short(x: f64) -> String {
-    let text = format!("{x:.12}");
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    match text {
-        "-0" => "0".to_owned(),
-        t => t.to_owned(),
-    }
 }
 
 /// `x` to three decimals, or to three significant digits in scientific notation when that would

@@ -2,6 +2,9 @@
 
 use crate::particles::{ParticleKind, Particles, Vector};
 
+/// How far the default domain's top lies above the particles, in multiples of their height.
+pub(crate) const HEADROOM: f64 = 10.0;
+
 /// An axis-aligned box; a fluid particle whose centre leaves it becomes a
 /// [`ParticleKind::Ghost`] and drops out of every interaction.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,7 +36,7 @@ impl<const D: usize> Domain<D> {
         let height = max[1] - min[1];
         min.add_scalar_mut(-0.5 * spacing);
         max.add_scalar_mut(0.5 * spacing);
-        max[1] += 10.0 * height;
+        max[1] += HEADROOM * height;
         Domain { min, max }
     }
 

@@ -125,6 +125,20 @@ impl Tank {
         region
     }
 
+    /// The box its wall and dummy particles fill: the inner box grown by every layer (for an
+    /// open top, up to the top of the walls), `(min, max)`.
+    pub fn outer_box(&self, spacing: f64) -> (Vec<f64>, Vec<f64>) {
+        fn bounds<const D: usize>(region: Region<D>) -> (Vec<f64>, Vec<f64>) {
+            (region.lower.to_vec(), region.upper.to_vec())
+        }
+        let layers = self.wall_layers + self.dummy_layers;
+        if self.min.len() == 3 {
+            bounds(self.grown::<3>(layers, spacing))
+        } else {
+            bounds(self.grown::<2>(layers, spacing))
+        }
+    }
+
     /// Centre coordinates of the innermost wall rows: `(lower, upper)` per axis. A fluid centre
     /// beyond them (below the top of an open tank) is inside the wall.
     pub fn inner_wall_rows(&self, spacing: f64) -> Vec<(f64, f64)> {

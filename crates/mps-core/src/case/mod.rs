@@ -441,6 +441,17 @@ fn refused(key: &str, value: &toml::Value, reason: impl Into<String>) -> CaseErr
     }
 }
 
+/// `x` to 12 decimals with trailing zeros dropped: lengths derived from `l0` print as the user
+/// would write them (`0.031`, not `0.031000000000000003`).
+pub fn short(x: f64) -> String {
+    let text = format!("{x:.12}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    match text {
+        "-0" => "0".to_owned(),
+        t => t.to_owned(),
+    }
+}
+
 /// `value` as TOML for a message, its floats in their shortest form (`1e300`, not 301 digits),
 /// a table's `kind` first (the tag that names an option).
 pub(crate) fn shown(value: &toml::Value) -> String {

@@ -10,11 +10,12 @@ use crate::error::CaseError;
 use crate::free_surface::SurfaceDetection;
 use crate::io::{SnapshotColor, Snapshots};
 use crate::pressure::{BulkViscosity, Preconditioner, Solver, SourceTerm};
-use crate::probes::{PressureProbe, WaveGauge};
 use crate::run::GuardOptions;
 use crate::time::TimeStepping;
 use crate::weight::WeightSpec;
 use std::path::Path;
+
+mod probes;
 
 /// A box as the case file writes it, for messages.
 fn box_text(min: &[f64], max: &[f64]) -> String {
@@ -335,156 +336,6 @@ fn guard(file: GuardFile) -> Result<GuardOptions, CaseError> {
 }
 
 /// A CSV column name: non-empty, without comma, quote or newline.
-fn column_name(key: String, name: &str) -> Result<(), CaseError> {
-    if name.is_empty() || name.contains([',', '\n', '"']) {
-        return Err(CaseError::invalid(
-            key,
-            name,
-            "must be a non-empty CSV column name (no comma, quote or newline)",
-        ));
-    }
-    Ok(())
-}
-
-/// The tank a probe or gauge names (`key`; default the first).
-fn tank_at(tanks: &[Tank], index: Option<usize>, key: String) -> Result<&Tank, CaseError> {
-    let index = index.unwrap_or(0);
-    tanks
-        .get(index)
-        .ok_or_else(|| CaseError::invalid(key, index, format!("there are {} tanks", tanks.len())))
-}
-
-fn gauges(
-    file: &ProbesFile,
-    dimension: usize,
-    spacing: f64,
-    tanks: &[Tank],
-) -> Result<Vec<WaveGauge>, CaseError> {
-    let mut gauges: Vec<WaveGauge> = Vec::new();
-    for (k, g) in file.gauge.iter().enumerate() {
-        let key = |name: &str| format!("probes.gauge[{k}].{name}");
-        column_name(key("name"), &g.name)?;
-        if gauges.iter().any(|q| q.name == g.name) {
-            return Err(CaseError::invalid(
-                key("name"),
-                &g.name,
-                "is used by another gauge",
-            ));
-        }
-        if !g.x.is_finite() {
-            return Err(CaseError::invalid(key("x"), g.x, "must be finite"));
-        }
-        let z = match (g.z, dimension) {
-            (Some(z), 3) if z.is_finite() => Some(z),
-            (Some(z), 3) => return Err(CaseError::invalid(key("z"), z, "must be finite")),
-            (None, 3) => return Err(CaseError::missing(key("z"), "a 3D gauge needs its z")),
-            (Some(z), _) => {
-                return Err(CaseError::invalid(key("z"), z, "applies to 3D cases only"))
-            }
-            (None, _) => None,
-        };
-        let tank = tank_at(tanks, g.tank, key("tank"))?;
-        gauges.push(WaveGauge {
-            name: g.name.clone(),
-            x: g.x,
-            z,
-            floor: tank.inner_wall_rows(spacing)[1].0,
-            reading: g.reading,
-        });
-    }
-    Ok(gauges)
-}
-
-fn probes(
-    file: &ProbesFile,
-    dimension: usize,
-    spacing: f64,
-    tanks: &[Tank],
-) -> Result<Vec<PressureProbe>, CaseError> {
-    let mut probes = Vec::new();
-    for (k, p) in file.pressure.iter().enumerate() {
-        let key = |name: &str| format!("probes.pressure[{k}].{name}");
-        column_name(key("name"), &p.name)?;
-        if probes.iter().any(|q: &PressureProbe| q.name == p.name) {
-            return Err(CaseError::invalid(
-                key("name"),
-                &p.name,
-                "is used by another probe",
-            ));
-        }
-        let point = match (&p.point, &p.wall) {
-            (Some(point), None) => vector(&key("point"), point.clone(), dimension)?,
-            (None, Some(wall)) => {
-                let tank = tank_at(tanks, p.tank, key("tank"))?;
-                let axis = match wall.as_str() {
-                    "x_min" | "x_max" => 0,
-                    "z_min" | "z_max" if dimension == 3 => 2,
-                    _ => {
-                        return Err(CaseError::invalid(
-                            key("wall"),
-                            wall,
-                            "must be \"x_min\", \"x_max\" (or in 3D \"z_min\", \"z_max\")",
-                        ))
-                    }
-                };
-                let height = p.height.ok_or_else(|| {
-                    CaseError::missing(
-                        key("height"),
-                        "a wall probe needs its height above the floor face",
-                    )
-                })?;
-                let height = non_negative(&key("height"), height)?;
-                let rows = tank.inner_wall_rows(spacing);
-                let face = if wall.ends_with("min") {
-                    rows[axis].0 + 0.5 * spacing
-                } else {
-                    rows[axis].1 - 0.5 * spacing
-                };
-                let mut point = vec![0.0; dimension];
-                point[axis] = face;
-                point[1] = rows[1].0 + 0.5 * spacing + height;
-                if dimension == 3 {
-                    let other = 2 - axis;
-                    point[other] = match p.across {
-                        Some(a) if a.is_finite() => a,
-                        Some(a) => {
-                            return Err(CaseError::invalid(key("across"), a, "must be finite"))
-                        }
-                        None => 0.5 * (tank.min[other] + tank.max[other]),
-                    };
-                }
-                point
-            }
-            _ => {
-                return Err(CaseError::invalid(
-                    key("point"),
-                    &p.point,
-                    "give either `point` or `wall` (with `height`), not both or neither",
-                ))
-            }
-        };
-        if p.wall.is_none() {
-            let given = [
-                ("height", p.height.map(|v| format!("{v:?}"))),
-                ("across", p.across.map(|v| format!("{v:?}"))),
-                ("tank", p.tank.map(|v| format!("{v:?}"))),
-            ];
-            if let Some((name, value)) = given.into_iter().find_map(|(name, v)| Some((name, v?))) {
-                return Err(CaseError::Invalid {
-                    key: key(name),
-                    value,
-                    reason: "applies to a wall probe (`wall = ...`) only".into(),
-                });
-            }
-        }
-        probes.push(PressureProbe {
-            name: p.name.clone(),
-            point,
-        });
-    }
-    Ok(probes)
-}
-
 fn time_step(file: TimeStepFile) -> Result<TimeStepping, CaseError> {
     Ok(match file {
         TimeStepFile::Fixed { dt } => TimeStepping::Fixed {
@@ -776,6 +627,7 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
             });
         }
     }
+    let reach = probes::Reach::new(dimension, spacing, &solids, &fluid, domain.as_ref());
     let end_time = positive("time.end", file.time.end)?;
     let output_interval = file.output.interval.unwrap_or(20);
     if output_interval == 0 {
@@ -855,8 +707,8 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         output_fields: file.output.fields.unwrap_or_else(|| Field::ALL.to_vec()),
         output_formats,
         guard: guard(file.guard)?,
-        probes: probes(&file.probes, dimension, spacing, &tanks)?,
-        gauges: gauges(&file.probes, dimension, spacing, &tanks)?,
+        probes: probes::probes(&file.probes, dimension, spacing, &tanks, &reach)?,
+        gauges: probes::gauges(&file.probes, dimension, spacing, &tanks)?,
         diagnostics: file.probes.diagnostics.unwrap_or(false),
         probe_interval: match file.probes.interval {
             Some(0) => {
