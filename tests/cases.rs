@@ -100,6 +100,27 @@ fn cli_check_prints_particle_counts_without_running() {
         "{text}"
     );
     assert!(text.contains("domain min [-0.035, -0.035] max"), "{text}");
+    assert!(
+        text.contains("snapshots at 0.4, 0.8 s: pressure [Pa] from 0 to 4900, 800×500 px"),
+        "{text}"
+    );
+    assert!(!text.contains("warning"), "{text}");
+}
+
+#[test]
+fn a_snapshot_after_the_end_time_is_warned_about_by_check_and_the_case() {
+    let set = ["time.end=0.6".to_owned()];
+    let text = mps_cli::check(&common::root().join("cases/dam_break_2d.toml"), &set).unwrap();
+    let warning = "output.snapshots.times: 0.8 s is after time.end = 0.6 s, so the run draws no snapshot for it";
+    assert!(text.contains(&format!("warning: {warning}")), "{text}");
+    let case = Case::from_toml(GOOD, "good", Path::new(".")).unwrap();
+    assert!(case.warnings().is_empty());
+    let setting = mps_core::case::parse_override("output.snapshots={ times = [0.005, 0.02] }");
+    let late = case.replace(&[setting.unwrap()]).unwrap();
+    assert_eq!(
+        late.warnings(),
+        ["output.snapshots.times: 0.02 s is after time.end = 0.01 s, so the run draws no snapshot for it"]
+    );
 }
 
 #[test]
@@ -493,7 +514,7 @@ fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
         ),
         "{text}"
     );
-    assert!(!text.contains("warning"), "{text}");
+    assert!(!text.contains("warning: time.step"), "{text}");
     let huge = set(&[r#"time.step={kind="fixed",dt=1e6}"#]).unwrap();
     assert!(
         huge.contains("Courant number u Δt/l0 = 3.13e8 at")
@@ -542,6 +563,16 @@ fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
         error.contains("unknown field `width`") && error.contains("line 13"),
         "{error}"
     );
+    // ... and, as without a setting, that error names the file.
+    let file = format!("{}: TOML parse error", bad.display());
+    assert!(error.starts_with(&file), "{error}");
+    let broken = dir.join("broken.toml");
+    std::fs::write(&broken, format!("{GOOD}width = \n")).unwrap();
+    let error = mps_cli::check(&broken, &["spacing=0.02".to_owned()])
+        .unwrap_err()
+        .to_string();
+    let file = format!("{}: TOML parse error", broken.display());
+    assert!(error.starts_with(&file), "{error}");
     std::fs::remove_dir_all(dir).unwrap();
     let case = case.to_str().unwrap();
     assert_eq!(cli(&["check", case, "--set", "time.end=0"]), 2);

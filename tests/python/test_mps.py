@@ -224,6 +224,21 @@ def test_a_step_above_a_courant_number_of_one_is_warned_about_as_by_the_cli():
     assert message.startswith("time.step.dt = 0.004 s is a Courant number"), message
 
 
+def test_a_run_with_output_warns_of_a_snapshot_after_the_end_time_as_the_cli_does(tmp_path):
+    case = mps.Case.from_toml(case_path("dam_break_2d_book.toml")).replace(
+        {"output.folder": str(tmp_path / "late"), "time.end": 0.005, "output.snapshots": {"times": [0.002, 0.01]}}
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mps.Simulation(case, threads=1).run()
+    with pytest.warns(UserWarning) as warned:
+        mps.Simulation(case, threads=1).run(output=True)
+    assert [str(w.message) for w in warned] == [
+        "output.snapshots.times: 0.01 s is after time.end = 0.005 s, so the run draws no snapshot for it"
+    ]
+    assert (tmp_path / "late" / "dam_break_2d_book_snapshot_0.002s.png").exists()
+
+
 def test_callback_is_called_and_its_exception_stops_the_run():
     case = mps.Case.from_toml(case_path("dam_break_2d_book.toml"))
     seen = []

@@ -186,7 +186,7 @@ fn run_simulation<const D: usize>(
         stop: options.stop.as_deref(),
         ..Default::default()
     };
-    if let Some(warning) = sim.courant_warning() {
+    for warning in case.warnings().into_iter().chain(sim.courant_warning()) {
         eprintln!("warning: {warning}");
     }
     let first_step = sim.step_count();
@@ -368,7 +368,7 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
             three_decimals(courant)
         );
     }
-    if let Some(warning) = sim.courant_warning() {
+    for warning in case.warnings().into_iter().chain(sim.courant_warning()) {
         let _ = writeln!(t, "  warning: {warning}");
     }
     let _ = writeln!(
@@ -389,6 +389,22 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         "  formats [{}]",
         names(case.output_formats().iter().map(|f| f.name()))
     );
+    if let Some(snapshots) = case.snapshots() {
+        let (low, high) = snapshots
+            .range
+            .unwrap_or_else(|| mps_core::io::default_range(case, snapshots.color));
+        let times: Vec<String> = snapshots.times.iter().map(|&x| short(x)).collect();
+        let _ = writeln!(
+            t,
+            "  snapshots at {} s: {} from {} to {}, {}×{} px",
+            times.join(", "),
+            snapshots.color.label(),
+            short(low),
+            short(high),
+            snapshots.size.0,
+            snapshots.size.1
+        );
+    }
     if !case.probes().is_empty() || !case.gauges().is_empty() || case.diagnostics() {
         let _ = writeln!(
             t,

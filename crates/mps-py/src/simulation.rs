@@ -80,10 +80,7 @@ impl PySimulation {
         let case = case.inner.clone();
         let inner = pool.install(|| DynSimulation::from_case(&case));
         if let Some(warning) = with_simulation!(&inner, s => s.courant_warning()) {
-            let message = std::ffi::CString::new(warning)
-                .map_err(|e| PyValueError::new_err(e.to_string()))?;
-            let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
-            PyErr::warn(py, &category, &message, 1)?;
+            user_warning(py, warning)?;
         }
         Ok(PySimulation {
             case,
@@ -198,6 +195,11 @@ impl PySimulation {
                 Some(files)
             }
         };
+        if files.is_some() && until.is_none() {
+            for warning in self.case.warnings() {
+                user_warning(py, warning)?;
+            }
+        }
         let step = self.time_and_step().1;
         let stop = AtomicBool::new(false);
         let error: Mutex<Option<PyErr>> = Mutex::new(None);
@@ -427,4 +429,11 @@ impl PySimulation {
 /// The core's pool of `threads` threads (None: one per core); its refusals as `ValueError`.
 fn thread_pool(threads: Option<usize>) -> PyResult<rayon::ThreadPool> {
     mps_core::run::thread_pool(threads).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// Issues `text` as a Python `UserWarning`.
+fn user_warning(py: Python<'_>, text: String) -> PyResult<()> {
+    let message = std::ffi::CString::new(text).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    PyErr::warn(py, &category, &message, 1)
 }

@@ -91,13 +91,7 @@ impl Case {
             cause,
         })?;
         let folder = path.parent().unwrap_or(Path::new("."));
-        Case::from_toml(&text, &case_name(path), folder).map_err(|e| match e {
-            CaseError::Parse { message, .. } => CaseError::Parse {
-                path: path.to_owned(),
-                message,
-            },
-            other => other,
-        })
+        Case::from_toml(&text, &case_name(path), folder).map_err(|e| named_file(e, path))
     }
 
     /// Parses and validates TOML text; `folder` anchors relative paths.
@@ -273,6 +267,22 @@ impl Case {
         self.snapshots.as_ref()
     }
 
+    /// What the case asks for that a run to its end time will not do (a snapshot listed after
+    /// `time.end`), one message each; the time step's warning is
+    /// [`crate::Simulation::courant_warning`].
+    pub fn warnings(&self) -> Vec<String> {
+        let late = self.snapshots.iter().flat_map(|s| &s.times);
+        late.filter(|&&t| t > self.end_time)
+            .map(|&t| {
+                format!(
+                    "output.snapshots.times: {} s is after time.end = {} s, so the run draws no snapshot for it",
+                    short(t),
+                    short(self.end_time)
+                )
+            })
+            .collect()
+    }
+
     /// The TOML text the case was read from.
     pub fn source(&self) -> &str {
         &self.source
@@ -321,7 +331,18 @@ impl Case {
             cause,
         })?;
         let folder = path.parent().unwrap_or(Path::new("."));
-        with_overrides(&text, &case_name(path), folder, overrides)
+        with_overrides(&text, &case_name(path), folder, overrides).map_err(|e| named_file(e, path))
+    }
+}
+
+/// `error` with a parse error naming the file `path` rather than the case.
+fn named_file(error: CaseError, path: &Path) -> CaseError {
+    match error {
+        CaseError::Parse { message, .. } => CaseError::Parse {
+            path: path.to_owned(),
+            message,
+        },
+        other => other,
     }
 }
 
