@@ -11,7 +11,7 @@ use crate::probes::{PressureProbe, WaveGauge, PROBE_RADIUS};
 
 /// Where particles can be: the box around the tanks (with their wall and dummy layers), obstacles,
 /// fluid blocks and an explicit domain; without one its top raised as the default domain's
-/// ([`crate::Domain::around`]).
+/// ([`crate::domain::Domain::around`]).
 pub(super) struct Reach {
     lower: Vec<f64>,
     upper: Vec<f64>,
