@@ -271,8 +271,9 @@ impl Case {
     /// `time.end`), one message each; the time step's warning is
     /// [`crate::Simulation::courant_warning`].
     pub fn warnings(&self) -> Vec<String> {
-        let late = self.snapshots.iter().flat_map(|s| &s.times);
-        late.filter(|&&t| t > self.end_time)
+        let times = self.snapshots.iter().flat_map(|s| &s.times);
+        times
+            .filter(|&&t| t > self.end_time)
             .map(|&t| {
                 format!(
                     "output.snapshots.times: {} s is after time.end = {} s, so the run draws no snapshot for it",
