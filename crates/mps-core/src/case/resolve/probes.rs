@@ -65,10 +65,7 @@ impl Reach {
             return Ok(());
         }
         let axes: Vec<String> = (0..point.len())
-            .map(|d| {
-                let (lower, upper) = (short(self.lower[d]), short(self.upper[d]));
-                format!("{} ∈ [{lower}, {upper}]", ["x", "y", "z"][d])
-            })
+            .map(|d| span(d, self.lower[d], self.upper[d]))
             .collect();
         Err(CaseError::invalid(
             key,
@@ -81,6 +78,12 @@ impl Reach {
             ),
         ))
     }
+}
+
+/// `"x ∈ [lower, upper]"` for `axis` (for messages).
+fn span(axis: usize, lower: f64, upper: f64) -> String {
+    let name = ["x", "y", "z"][axis];
+    format!("{name} ∈ [{}, {}]", short(lower), short(upper))
 }
 
 /// Refuses `value` (of `key`) outside `tank`'s inner box along `axis`.
@@ -98,10 +101,8 @@ fn inside_tank(
         key,
         value,
         format!(
-            "lies outside geometry.tank[{index}]'s inner box, {} ∈ [{}, {}] m",
-            ["x", "y", "z"][axis],
-            short(tank.min[axis]),
-            short(tank.max[axis])
+            "lies outside geometry.tank[{index}]'s inner box, {} m",
+            span(axis, tank.min[axis], tank.max[axis])
         ),
     ))
 }
