@@ -124,6 +124,35 @@ fn a_snapshot_after_the_end_time_is_warned_about_by_check_and_the_case() {
 }
 
 #[test]
+fn fluid_and_an_obstacle_outside_every_tank_are_warned_about_by_check() {
+    let set = [
+        "geometry.fluid[0]={ min = [1.5, 0.0], max = [1.75, 0.3] }".to_owned(),
+        "geometry.obstacle[0]={ min = [1.2, 0.0], max = [1.3, 0.1] }".to_owned(),
+    ];
+    let text = mps_cli::check(&common::root().join("cases/dam_break_2d.toml"), &set).unwrap();
+    let fluid = "warning: geometry.fluid[0]: 750 of its 750 particles lie in no tank";
+    let obstacle =
+        "warning: geometry.obstacle[0]: none of its 100 lattice points lies in a tank's inner box";
+    assert!(text.contains(fluid) && text.contains(obstacle), "{text}");
+    // Fluid poured from above an open top is held; over a closed lid it is not.
+    let case = Case::from_toml(GOOD, "good", Path::new(".")).unwrap();
+    let above = |top: &str| {
+        let settings = [
+            format!("geometry.tank[0].top={top:?}"),
+            "geometry.fluid[1]={ min = [0.3, 0.45], max = [0.4, 0.5] }".to_owned(),
+        ];
+        let settings: Vec<_> = settings
+            .iter()
+            .map(|s| mps_core::case::parse_override(s).unwrap())
+            .collect();
+        case.replace(&settings).unwrap().warnings()
+    };
+    assert!(above("open").is_empty());
+    assert_eq!(above("closed").len(), 1);
+    assert!(above("closed")[0].starts_with("geometry.fluid[1]: 8 of its 8 particles"));
+}
+
+#[test]
 fn solver_kind_defaults_to_cg_within_a_solver_table() {
     let case = Case::from_toml(
         &format!("{GOOD}[solver]\npreconditioner = \"ic0\"\ntolerance = 1e-10\n"),

@@ -234,6 +234,16 @@ def test_a_step_above_a_courant_number_of_one_is_warned_about_as_by_the_cli():
     assert message.startswith("time.step.dt = 0.004 s is a Courant number"), message
 
 
+def test_fluid_outside_every_tank_is_warned_about_when_the_simulation_is_made():
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace(
+        {"geometry.fluid[1]": {"min": [1.5, 0.0], "max": [1.6, 0.1]}}
+    )
+    with pytest.warns(UserWarning) as warned:
+        mps.Simulation(case, threads=1)
+    (message,) = [str(w.message) for w in warned]
+    assert message.startswith("geometry.fluid[1]: 100 of its 100 particles lie in no tank"), message
+
+
 def test_a_run_with_output_warns_of_a_snapshot_after_the_end_time_as_the_cli_does(tmp_path):
     case = mps.Case.from_toml(case_path("dam_break_2d_book.toml")).replace(
         {"output.folder": str(tmp_path / "late"), "time.end": 0.005, "output.snapshots": {"times": [0.002, 0.01]}}

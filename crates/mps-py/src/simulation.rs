@@ -79,7 +79,8 @@ impl PySimulation {
         let pool = thread_pool(threads)?;
         let case = case.inner.clone();
         let inner = pool.install(|| DynSimulation::from_case(&case));
-        if let Some(warning) = with_simulation!(&inner, s => s.courant_warning()) {
+        let courant = with_simulation!(&inner, s => s.courant_warning());
+        for warning in case.geometry_warnings().into_iter().chain(courant) {
             user_warning(py, warning)?;
         }
         Ok(PySimulation {
@@ -196,7 +197,7 @@ impl PySimulation {
             }
         };
         if files.is_some() && until.is_none() {
-            for warning in self.case.warnings() {
+            for warning in self.case.snapshot_warnings() {
                 user_warning(py, warning)?;
             }
         }

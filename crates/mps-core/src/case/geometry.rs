@@ -76,12 +76,8 @@ impl Obstacle {
 
     /// The kind the obstacle gives the lattice point `x` (`None`: outside it).
     fn kind<const D: usize>(&self, x: &Vector<D>, spacing: f64) -> Option<ParticleKind> {
-        let region = Region::<D> {
-            lower: std::array::from_fn(|d| self.min[d]),
-            upper: std::array::from_fn(|d| self.max[d]),
-        };
         let eps = 0.01 * spacing;
-        if !region.contains(x, eps) {
+        if !Region::<D>::of(&self.min, &self.max).contains(x, eps) {
             return None;
         }
         let depth = f64::from(self.wall_layers) * spacing;
@@ -103,6 +99,14 @@ struct Region<const D: usize> {
 }
 
 impl<const D: usize> Region<D> {
+    /// The box `(min, max]` of corners with `D` components.
+    fn of(min: &[f64], max: &[f64]) -> Self {
+        Region {
+            lower: std::array::from_fn(|d| min[d]),
+            upper: std::array::from_fn(|d| max[d]),
+        }
+    }
+
     fn contains(&self, x: &Vector<D>, eps: f64) -> bool {
         (0..D).all(|d| x[d] > self.lower[d] + eps && x[d] <= self.upper[d] + eps)
     }
@@ -152,6 +156,16 @@ impl Tank {
             .collect()
     }
 
+    /// Whether the lattice point `x` lies in its inner box, where it holds fluid (unbounded
+    /// upward for an open top).
+    fn holds<const D: usize>(&self, x: &Vector<D>, spacing: f64) -> bool {
+        let mut inner = self.grown::<D>(0, spacing);
+        if !self.closed_top {
+            inner.upper[1] = f64::INFINITY;
+        }
+        inner.contains(x, 0.01 * spacing)
+    }
+
     /// Whether `x` lies beyond the inner wall rows, inside the wall band, below an open top.
     pub fn is_inside_wall<const D: usize>(&self, x: &Vector<D>, spacing: f64) -> bool {
         let rows = self.inner_wall_rows(spacing);
@@ -169,10 +183,7 @@ impl Tank {
 
 impl FluidBlock {
     fn region<const D: usize>(&self) -> Region<D> {
-        Region {
-            lower: std::array::from_fn(|d| self.min[d]),
-            upper: std::array::from_fn(|d| self.max[d]),
-        }
+        Region::of(&self.min, &self.max)
     }
 }
 
@@ -195,11 +206,7 @@ fn tank_kind<const D: usize>(x: &Vector<D>, spacing: f64, tanks: &[Tank]) -> Opt
                 kind = Some(ParticleKind::Wall);
             }
         }
-        let mut inner = tank.grown::<D>(0, spacing);
-        if !tank.closed_top {
-            inner.upper[1] = f64::INFINITY;
-        }
-        if inner.contains(x, eps) {
+        if tank.holds(x, spacing) {
             kind = None;
         }
     }
@@ -263,13 +270,8 @@ pub fn fluid_over_walls<const D: usize>(
     solids: &Solids,
     fluid: &[FluidBlock],
 ) -> Option<FluidOverWall> {
-    let eps = 0.01 * spacing;
     fluid.iter().enumerate().find_map(|(block, b)| {
-        let region = b.region::<D>();
-        points_around::<D>(&b.min, &b.max, spacing).find_map(|x| {
-            if !region.contains(&x, eps) {
-                return None;
-            }
+        points_in::<D>(&b.min, &b.max, spacing).find_map(|x| {
             let obstacle = solids
                 .obstacles
                 .iter()
@@ -291,6 +293,64 @@ pub fn fluid_over_walls<const D: usize>(
             })
         })
     })
+}
+
+/// A fluid block or obstacle with lattice points in no tank's inner box.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutsideTanks {
+    /// Its case-file key (`geometry.fluid[k]`, `geometry.obstacle[k]`).
+    pub key: String,
+    /// Its lattice points outside every tank's inner box.
+    pub outside: usize,
+    /// All its lattice points.
+    pub points: usize,
+}
+
+/// The fluid blocks with lattice points outside every tank's inner box (open tops unbounded
+/// upward), which no wall holds, and the obstacles with every point outside, which stand where no
+/// tank's fluid is; nothing for a case without tanks.
+pub fn outside_tanks<const D: usize>(
+    spacing: f64,
+    solids: &Solids,
+    fluid: &[FluidBlock],
+) -> Vec<OutsideTanks> {
+    if solids.tanks.is_empty() {
+        return Vec::new();
+    }
+    let count = |key: String, min: &[f64], max: &[f64]| {
+        let mut counted = OutsideTanks {
+            key,
+            outside: 0,
+            points: 0,
+        };
+        for x in points_in::<D>(min, max, spacing) {
+            counted.points += 1;
+            if !solids.tanks.iter().any(|t| t.holds(&x, spacing)) {
+                counted.outside += 1;
+            }
+        }
+        counted
+    };
+    let blocks = fluid.iter().enumerate().map(|(k, b)| {
+        let counted = count(format!("geometry.fluid[{k}]"), &b.min, &b.max);
+        Some(counted).filter(|c| c.outside > 0)
+    });
+    let obstacles = solids.obstacles.iter().enumerate().map(|(k, o)| {
+        let counted = count(format!("geometry.obstacle[{k}]"), &o.min, &o.max);
+        Some(counted).filter(|c| c.outside == c.points)
+    });
+    blocks.chain(obstacles).flatten().collect()
+}
+
+/// The lattice points the book's box rule puts in `(min, max]`.
+fn points_in<const D: usize>(
+    min: &[f64],
+    max: &[f64],
+    spacing: f64,
+) -> impl Iterator<Item = Vector<D>> {
+    let region = Region::<D>::of(min, max);
+    let eps = 0.01 * spacing;
+    points_around::<D>(min, max, spacing).filter(move |x| region.contains(x, eps))
 }
 
 /// The lattice points of a box `[min, max]` with a margin of a spacing: a superset of the points
@@ -504,6 +564,63 @@ mod tests {
         let found = fluid_over_walls::<2>(l0, &with, &over).unwrap();
         assert_eq!(found.solid, "geometry.obstacle[0]");
         assert!((found.point[0] - 0.51).abs() < 1e-12 && (found.point[1] - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fluid_and_obstacles_outside_every_tank_are_found_in_2d_and_3d() {
+        let l0 = 0.1;
+        let block = |min: &[f64], max: &[f64]| FluidBlock {
+            min: min.to_vec(),
+            max: max.to_vec(),
+        };
+        let obstacle = |min: &[f64], max: &[f64]| Obstacle {
+            min: min.to_vec(),
+            max: max.to_vec(),
+            wall_layers: 1,
+        };
+        // 2D, open tank (0, 1] × (0, 0.6]: fluid above its top is held, beside it is not.
+        let tank = [book_tank(0.6)];
+        let fluid = [
+            block(&[0.0, 0.0], &[0.2, 0.9]),
+            block(&[0.8, 0.0], &[1.3, 0.2]),
+        ];
+        let obstacles = [
+            obstacle(&[1.5, 0.0], &[1.7, 0.2]),
+            obstacle(&[0.9, 0.0], &[1.3, 0.2]),
+        ];
+        let solids = Solids {
+            tanks: &tank,
+            obstacles: &obstacles,
+        };
+        let found = outside_tanks::<2>(l0, &solids, &fluid);
+        let counts: Vec<_> = found
+            .iter()
+            .map(|o| (o.key.as_str(), o.outside, o.points))
+            .collect();
+        // Block 1 has 5 × 2 points, 3 × 2 of them beyond x = 1; obstacle 1 reaches into the
+        // tank, obstacle 0 has none of its 2 × 2 points in it.
+        assert_eq!(
+            counts,
+            [("geometry.fluid[1]", 6, 10), ("geometry.obstacle[0]", 4, 4)]
+        );
+        assert!(outside_tanks::<2>(l0, &only(&[]), &fluid).is_empty());
+        // 3D, closed tank (0, 1] × (0, 0.6] × (0, 0.5]: fluid over its lid is not held.
+        let tank = [Tank {
+            min: vec![0.0; 3],
+            max: vec![1.0, 0.6, 0.5],
+            closed_top: true,
+            ..book_tank(0.6)
+        }];
+        let fluid = [
+            block(&[0.0, 0.0, 0.0], &[0.2, 0.3, 0.5]),
+            block(&[0.0, 0.5, 0.0], &[0.2, 0.8, 0.2]),
+        ];
+        let found = outside_tanks::<3>(l0, &only(&tank), &fluid);
+        assert_eq!(found.len(), 1);
+        assert_eq!(
+            (found[0].key.as_str(), found[0].outside, found[0].points),
+            ("geometry.fluid[1]", 2 * 2 * 2, 2 * 3 * 2)
+        );
     }
 
     #[test]

@@ -269,10 +269,48 @@ impl Case {
         self.snapshots.as_ref()
     }
 
-    /// What the case asks for that a run to its end time will not do (a snapshot listed after
-    /// `time.end`), one message each; the time step's warning is
-    /// [`crate::Simulation::courant_warning`].
+    /// What the case sets up that is rarely meant, one message each: the
+    /// [geometry's](Case::geometry_warnings), then the [snapshots'](Case::snapshot_warnings). The
+    /// time step's warning is [`crate::Simulation::courant_warning`].
     pub fn warnings(&self) -> Vec<String> {
+        let mut warnings = self.geometry_warnings();
+        warnings.extend(self.snapshot_warnings());
+        warnings
+    }
+
+    /// Fluid outside every tank's inner box (no wall holds it: it falls out of the domain) and an
+    /// obstacle with none of its points in one, one message each; none for a case without tanks.
+    pub fn geometry_warnings(&self) -> Vec<String> {
+        let solids = geometry::Solids {
+            tanks: &self.tanks,
+            obstacles: &self.obstacles,
+        };
+        let outside = if self.dimension == 2 {
+            geometry::outside_tanks::<2>(self.spacing, &solids, &self.fluid)
+        } else {
+            geometry::outside_tanks::<3>(self.spacing, &solids, &self.fluid)
+        };
+        let message = |o: geometry::OutsideTanks| {
+            if o.key.starts_with("geometry.fluid") {
+                format!(
+                    "{}: {} of its {} particles lie in no tank (outside every tank's inner box, \
+                     which an open top leaves unbounded upward): no wall holds them, so they fall \
+                     out of the domain and become ghosts",
+                    o.key, o.outside, o.points
+                )
+            } else {
+                format!(
+                    "{}: none of its {} lattice points lies in a tank's inner box, so no tank's \
+                     fluid reaches it",
+                    o.key, o.points
+                )
+            }
+        };
+        outside.into_iter().map(message).collect()
+    }
+
+    /// Each snapshot listed after `time.end`, which a run to its end time does not draw.
+    pub fn snapshot_warnings(&self) -> Vec<String> {
         let times = self.snapshots.iter().flat_map(|s| &s.times);
         times
             .filter(|&&t| t > self.end_time)
