@@ -522,6 +522,67 @@ fn sizes_radii_and_thread_counts_that_cannot_run_are_refused_before_allocating()
     assert!(error.contains("threads = 100000"), "{error}");
 }
 
+/// A key inside a scheme table the file leaves to its preset changes that key alone, as
+/// `mps check` prints the table; a key of another kind of the option is refused.
+#[test]
+fn set_reaches_into_the_scheme_tables_a_preset_fills() {
+    use mps_core::artificial_viscosity::ArtificialViscosity;
+    use mps_core::case::SchemeOptions;
+    let path = common::root().join("cases/dam_break_2d.toml");
+    let with = |items: &[&str]| {
+        let settings: Vec<_> = items
+            .iter()
+            .map(|s| mps_core::case::parse_override(s).unwrap())
+            .collect();
+        Case::from_path_with(&path, &settings)
+    };
+    let alpha = with(&["scheme.artificial_viscosity.alpha=0.02"]).unwrap();
+    let ArtificialViscosity::Monaghan {
+        alpha: a,
+        sound_speed,
+        ..
+    } = alpha.scheme().artificial_viscosity
+    else {
+        panic!("{:?}", alpha.scheme().artificial_viscosity);
+    };
+    assert_eq!((a, sound_speed), (0.02, 20.0));
+    let radius = with(&["scheme.radius.gradient=3.1"]).unwrap().scheme();
+    let default = SchemeOptions::DEFAULT;
+    assert_eq!(
+        (radius.radius_gradient, radius.radius_number_density),
+        (3.1, default.radius_number_density)
+    );
+    // The preset the case ends with fills the table, whatever the order of the settings: the
+    // book's has no artificial viscosity, so `alpha` is a key of another kind.
+    let book = with(&[
+        "scheme.artificial_viscosity.alpha=0.02",
+        "scheme.preset=book",
+    ]);
+    let error = book.unwrap_err().to_string();
+    assert!(
+        error.starts_with("scheme.artificial_viscosity.alpha = 0.02: is not a key of scheme.artificial_viscosity = { kind = \"none\" }"),
+        "{error}"
+    );
+    // Setting `kind` picks another option, whose table starts empty.
+    let none = with(&["scheme.artificial_viscosity.kind=none"]).unwrap();
+    assert_eq!(
+        none.scheme().artificial_viscosity,
+        ArtificialViscosity::None
+    );
+    let error = with(&["scheme.surface_detection.threshold=1.5"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("set scheme.surface_detection.kind too"),
+        "{error}"
+    );
+    let distribution = with(&[
+        "scheme.surface_detection.kind=distribution",
+        "scheme.surface_detection.threshold=1.5",
+    ]);
+    assert!(distribution.is_ok());
+}
+
 #[test]
 fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
     let case = common::root().join("cases/dam_break_2d.toml");

@@ -103,6 +103,19 @@ impl Case {
             message: e.to_string(),
         })?;
         let mut case = resolve::resolve(file, name, folder)?;
+        let table: toml::Table = toml::from_str(text).map_err(|e| CaseError::Parse {
+            path: PathBuf::from(name),
+            message: e.to_string(),
+        })?;
+        if let Some((key, value, reason)) =
+            tables::stray_option_key(&table, &case.scheme, case.preset)
+        {
+            return Err(CaseError::Invalid {
+                key,
+                value: shown(&value),
+                reason,
+            });
+        }
         case.source = text.to_owned();
         case.folder = folder.to_owned();
         Ok(case)

@@ -1,7 +1,7 @@
 //! Settings of case-file keys over a case's text (the command line's `--set`, Python's
 //! `Case.replace`): `time.end = 0.5`, `geometry.fluid[0].max = [0.25, 0.4]`.
 
-use super::{shown, Case, CaseFile};
+use super::{shown, tables, Case, CaseFile, Preset, SchemeOptions};
 use crate::error::CaseError;
 use std::path::{Path, PathBuf};
 
@@ -163,6 +163,22 @@ fn merged_text<K: AsRef<str>>(
     overrides: &[(K, toml::Value)],
     name: &str,
 ) -> Result<String, CaseError> {
+    let unseeded = merged(base, overrides, None)?;
+    let root = match preset_named(&unseeded) {
+        Some(preset) => merged(base, overrides, Some(preset))?,
+        None => unseeded,
+    };
+    toml::to_string(&root)
+        .map_err(|e| CaseError::invalid("case", name, format!("cannot write the case back: {e}")))
+}
+
+/// `base` with each dotted key set to its value; with `seed`, a scheme table a key reaches into
+/// that `base` leaves out starts as that preset's ([`seed_from_preset`]).
+fn merged<K: AsRef<str>>(
+    base: &toml::Table,
+    overrides: &[(K, toml::Value)],
+    seed: Option<Preset>,
+) -> Result<toml::Value, CaseError> {
     let mut root = toml::Value::Table(base.clone());
     for (key, value) in overrides {
         let key = key.as_ref();
@@ -174,10 +190,47 @@ fn merged_text<K: AsRef<str>>(
                  (`geometry.fluid[0].max`)",
             )
         })?;
+        if let Some(preset) = seed {
+            seed_from_preset(&mut root, &steps, preset);
+        }
         set(&mut root, &steps, value.clone()).map_err(|reason| refused(key, value, reason))?;
     }
-    toml::to_string(&root)
-        .map_err(|e| CaseError::invalid("case", name, format!("cannot write the case back: {e}")))
+    Ok(root)
+}
+
+/// The preset a case's text names (`scheme.preset`, the default where it names none); `None`
+/// when its value is not a preset (resolving the case refuses it).
+fn preset_named(root: &toml::Value) -> Option<Preset> {
+    match root.get("scheme").and_then(|s| s.get("preset")) {
+        None => Some(Preset::default()),
+        Some(name) => name.clone().try_into().ok(),
+    }
+}
+
+/// A setting inside one of the scheme's tables that the text leaves out
+/// (`scheme.artificial_viscosity.alpha` in a case that takes its preset's) starts from `preset`'s
+/// table, the one `mps check` prints, so that it changes that key alone. Setting a table's `kind`
+/// picks another option, whose table starts empty.
+fn seed_from_preset(root: &mut toml::Value, steps: &[Step], preset: Preset) {
+    let [Step::Key("scheme"), Step::Key(option), next, ..] = *steps else {
+        return;
+    };
+    let scheme = root.get("scheme");
+    if next == Step::Key("kind") || scheme.is_some_and(|s| !s.is_table() || s.get(option).is_some())
+    {
+        return;
+    }
+    let table = tables::scheme_table(&SchemeOptions::preset(preset), preset);
+    let (Some(seed @ toml::Value::Table(_)), Some(root)) = (table.get(option), root.as_table_mut())
+    else {
+        return;
+    };
+    let scheme = root
+        .entry("scheme")
+        .or_insert_with(|| toml::Table::new().into());
+    if let Some(scheme) = scheme.as_table_mut() {
+        scheme.insert(option.to_owned(), seed.clone());
+    }
 }
 
 /// The first override that alone makes `base` (a file that parses) fail to parse, as an error

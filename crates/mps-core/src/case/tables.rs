@@ -128,6 +128,40 @@ pub(super) fn time_table(step: TimeStepping, end: f64) -> Table {
     table
 }
 
+/// The first key that the case-file text `file` gives one of the scheme's option tables and
+/// that the option it resolved to (`options`) does not have, as `(key, value, reason)`: a key of
+/// another kind of that option, which serde passes over in an option without fields
+/// (`artificial_viscosity = { kind = "none", alpha = 0.1 }`).
+pub(super) fn stray_option_key(
+    file: &Table,
+    options: &SchemeOptions,
+    preset: Preset,
+) -> Option<(String, Value, String)> {
+    let given = file.get("scheme")?.as_table()?;
+    let resolved = scheme_table(options, preset);
+    given.iter().find_map(|(name, table)| {
+        let (Value::Table(table), Some(Value::Table(option))) = (table, resolved.get(name)) else {
+            return None;
+        };
+        let (key, value) = table.iter().find(|(key, _)| !option.contains_key(*key))?;
+        let others: Vec<&str> = option
+            .keys()
+            .map(String::as_str)
+            .filter(|k| *k != "kind")
+            .collect();
+        let takes = match others.as_slice() {
+            [] => "no other key".to_owned(),
+            keys => format!("only {}", keys.join(", ")),
+        };
+        let reason = format!(
+            "is not a key of scheme.{name} = {}, which takes {takes} (to pick another kind of \
+             {name}, set scheme.{name}.kind too)",
+            super::shown(&Value::Table(option.clone()))
+        );
+        Some((format!("scheme.{name}.{key}"), value.clone(), reason))
+    })
+}
+
 /// `tables` as case-file TOML: a `[name]` header per table, then one `key = value` line per
 /// entry (`preset` first, then in key order), each value inline with its floats in their shortest
 /// form.
