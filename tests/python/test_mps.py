@@ -126,6 +126,36 @@ def test_output_writes_the_same_files_as_the_cli(tmp_path, run_cli):
     assert summary["status"] == "finished" and summary["steps"] == 30 and summary["first_step"] == 0
 
 
+def test_probes_and_gauges_read_what_their_series_rows_hold(tmp_path):
+    case = mps.Case.from_toml(case_path("lobovsky_2d.toml")).replace(
+        {
+            "output.folder": str(tmp_path),
+            "time.end": 0.03,
+            "probes.gauge[0]": {"name": "g1", "x": 0.2},
+            "probes.gauge[1]": {"name": "g2", "x": 1.3, "reading": "wetted_length"},
+        }
+    )
+    sim = mps.Simulation(case, threads=2)
+    sim.run(output=True)
+    pressure = mps.read_series_csv(tmp_path / "lobovsky_2d_pressure.csv")
+    gauges = mps.read_series_csv(tmp_path / "lobovsky_2d_gauges.csv")
+    probes = sim.probes()
+    assert list(probes) == ["sensor1", "sensor2", "sensor3", "sensor4"]
+    for name, value in probes.items():
+        assert value == pressure[name + "_Pa"][-1], name
+    read = sim.gauges()
+    assert list(read) == ["g1", "g2"] and read["g1"] > 0.25 and read["g2"] == 0.0
+    for name, value in read.items():
+        assert value == gauges[name + "_m"][-1], name
+    # The probe at any points: at the sensors' points it reads what they do; far away, NaN.
+    assert case.probes[0]["name"] == "sensor1" and len(case.probes) == 4
+    points = np.array([p["point"] for p in case.probes] + [[5.0, 5.0]])
+    at = sim.pressure_at(points)
+    assert at.shape == (5,) and list(at[:4]) == list(probes.values()) and np.isnan(at[4])
+    with pytest.raises(ValueError, match=r"points: expected shape \(N, 2\), got \(1, 3\)"):
+        sim.pressure_at(np.zeros((1, 3)))
+
+
 def test_a_loaded_checkpoint_steps_on_bitwise_and_a_run_restarts_from_its_folder(tmp_path):
     case = mps.Case.from_toml(case_path("dam_break_2d.toml"))
     whole = mps.Simulation(case, threads=1)

@@ -11,6 +11,7 @@
 use crate::measures::{bulk_fluid, CONNECTIVITY_RADIUS};
 use crate::particles::{ParticleKind, Particles, Vector};
 use crate::weight::WeightFunction;
+use rayon::prelude::*;
 
 /// The probe's effective radius in l0.
 pub const PROBE_RADIUS: f64 = 2.1;
@@ -53,6 +54,33 @@ pub fn probe_pressure<const D: usize>(
     } else {
         f64::NAN
     }
+}
+
+/// The probe reading ([`probe_pressure`]) at each of `points` \[Pa\]: the points in parallel,
+/// each one's sum over the particles in their order, so the same to the bit for any thread count.
+pub fn pressures_at<const D: usize>(
+    particles: &Particles<D>,
+    points: &[Vector<D>],
+    spacing: f64,
+) -> Vec<f64> {
+    points
+        .par_iter()
+        .map(|point| probe_pressure(particles, point, spacing))
+        .collect()
+}
+
+/// What each of `probes` reads now \[Pa\], in their order: a row of the pressure series
+/// ([`crate::series`]).
+pub fn probe_readings<const D: usize>(
+    particles: &Particles<D>,
+    probes: &[PressureProbe],
+    spacing: f64,
+) -> Vec<f64> {
+    let points: Vec<Vector<D>> = probes
+        .iter()
+        .map(|p| Vector::<D>::from_fn(|d, _| p.point[d]))
+        .collect();
+    pressures_at(particles, &points, spacing)
 }
 
 /// What a wave gauge reads (`reading` of a case file's `[[probes.gauge]]`).
@@ -209,6 +237,15 @@ mod tests {
             5.0
         );
         assert!(probe_pressure(&uniform, &Vector::<2>::new(5.0, 0.0), l0).is_nan());
+        // Many points at once, and named probes, read each point as it alone does.
+        let points = [Vector::<2>::new(5.0, 0.0), Vector::<2>::new(0.1, 0.0)];
+        let at = pressures_at(&s, &points, l0);
+        assert!(at[0].is_nan() && at[1] == p);
+        let probe = PressureProbe {
+            name: "a".into(),
+            point: vec![0.1, 0.0],
+        };
+        assert_eq!(probe_readings(&s, &[probe.clone(), probe], l0), [p, p]);
     }
 
     #[test]

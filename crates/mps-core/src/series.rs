@@ -1,7 +1,7 @@
 //! The CSV time series of a run, one file per kind, each with `#` lines stating what it holds and
 //! its units, then a header row, then a row at the start and every `probes.interval` steps:
 //!
-//! - `<case>_pressure.csv`: the pressure probes ([`crate::probes::probe_pressure`]) \[Pa\];
+//! - `<case>_pressure.csv`: the pressure probes ([`crate::probes::probe_readings`]) \[Pa\];
 //! - `<case>_gauges.csv`: the wave gauges ([`crate::probes::gauge_readings`]) \[m\];
 //! - `<case>_diagnostics.csv`: the step's Δt, the flow measures of the first tank
 //!   ([`crate::measures::FlowMeasures`]), ghosts, the CG iterations and residual, and the step's
@@ -13,8 +13,7 @@
 use crate::case::{Case, Tank};
 use crate::error::RunError;
 use crate::measures::FlowMeasures;
-use crate::particles::Vector;
-use crate::probes::{gauge_readings, probe_pressure, PressureProbe, WaveGauge};
+use crate::probes::{gauge_readings, probe_readings, PressureProbe, WaveGauge};
 use crate::run::{Observer, StopReason};
 use crate::scheme::{Stage, StepReport};
 use crate::simulation::Simulation;
@@ -232,10 +231,7 @@ impl SeriesOutput {
     ) -> Vec<f64> {
         let s = sim.particles();
         match &self.kind {
-            SeriesKind::Pressure(probes) => probes
-                .iter()
-                .map(|p| probe_pressure(s, &Vector::<D>::from_fn(|d, _| p.point[d]), self.spacing))
-                .collect(),
+            SeriesKind::Pressure(probes) => probe_readings(s, probes, self.spacing),
             SeriesKind::Gauges(gauges) => gauge_readings(s, gauges, self.spacing),
             SeriesKind::Diagnostics(tank) => {
                 let m = FlowMeasures::of(sim, tank.as_ref());

@@ -157,6 +157,22 @@ impl PyCase {
         self.inner.source()
     }
 
+    /// The pressure probes, resolved: `[{"name": .., "point": [x, y(, z)]}, ...]` [m], in the
+    /// case's order (a wall sensor's point is on the wall face).
+    #[getter]
+    fn probes<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .probes()
+            .iter()
+            .map(|p| {
+                let d = PyDict::new(py);
+                d.set_item("name", &p.name)?;
+                d.set_item("point", &p.point)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
     /// Particle counts by kind: `{"fluid": .., "wall": .., "dummy": .., "total": ..}`.
     #[getter]
     fn particle_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

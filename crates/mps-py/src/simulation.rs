@@ -9,6 +9,7 @@ use mps_core::case::Case;
 use mps_core::checkpoint::{Checkpoint, OutputState};
 use mps_core::io::{CaseOutput, RunRecord};
 use mps_core::measures::FlowMeasures;
+use mps_core::probes::{gauge_readings, pressures_at, probe_readings};
 use mps_core::run::{Observer, RunControl, StopReason};
 use mps_core::scheme::StepReport;
 use mps_core::{with_simulation, DynSimulation, RunError, Simulation};
@@ -378,6 +379,44 @@ impl PySimulation {
         measures_dict(py, &m)
     }
 
+    /// What the case's pressure probes read now [Pa], by name in the case's order: the values a
+    /// row of `<case>_pressure.csv` holds at this state.
+    fn probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (case, spacing) = (&self.case, self.case.spacing());
+        let values = self.pool.install(|| {
+            with_simulation!(&self.inner, s => probe_readings(s.particles(), case.probes(), spacing))
+        });
+        let names = case.probes().iter().map(|p| p.name.as_str());
+        named(py, names, values)
+    }
+
+    /// What the case's wave gauges read now [m], by name in the case's order: the values a row of
+    /// `<case>_gauges.csv` holds at this state.
+    fn gauges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (case, spacing) = (&self.case, self.case.spacing());
+        let values = self.pool.install(|| {
+            with_simulation!(&self.inner, s => gauge_readings(s.particles(), case.gauges(), spacing))
+        });
+        let names = case.gauges().iter().map(|g| g.name.as_str());
+        named(py, names, values)
+    }
+
+    /// What a pressure probe at each of `points` (float64 (M, D)) reads now [Pa], float64 (M,):
+    /// the kernel-weighted mean of the fluid and wall pressures within 2.1 l0 of the point, NaN
+    /// where none is (`mps_core::probes::probe_pressure`).
+    fn pressure_at<'py>(
+        &self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let spacing = self.case.spacing();
+        let values = with_simulation!(&self.inner, s => {
+            let points = vectors_of(&points, None, "points")?;
+            self.pool.install(|| pressures_at(s.particles(), &points, spacing))
+        });
+        Ok(PyArray1::from_vec(py, values))
+    }
+
     /// Velocities [m/s], float64 (N, D), a copy.
     #[getter]
     fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -425,6 +464,19 @@ impl PySimulation {
             self.case.name()
         )
     }
+}
+
+/// `values` by `names`, in their order.
+fn named<'py, 'a>(
+    py: Python<'py>,
+    names: impl Iterator<Item = &'a str>,
+    values: Vec<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, value) in names.zip(values) {
+        d.set_item(name, value)?;
+    }
+    Ok(d)
 }
 
 /// The core's pool of `threads` threads (None: one per core); its refusals as `ValueError`.
