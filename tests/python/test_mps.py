@@ -154,6 +154,10 @@ def test_probes_and_gauges_read_what_their_series_rows_hold(tmp_path):
     assert at.shape == (5,) and list(at[:4]) == list(probes.values()) and np.isnan(at[4])
     with pytest.raises(ValueError, match=r"points: expected shape \(N, 2\), got \(1, 3\)"):
         sim.pressure_at(np.zeros((1, 3)))
+    # A frame written at this state reads the same.
+    frame = mps.read_output(tmp_path)[-1]
+    assert frame.time == sim.time and frame.probes(case) == probes
+    assert list(frame.pressure_at(points, case)[:4]) == list(probes.values())
 
 
 def test_a_loaded_checkpoint_steps_on_bitwise_and_a_run_restarts_from_its_folder(tmp_path):

@@ -5,6 +5,7 @@ use crate::case::PyCase;
 use crate::operators::vectors_of;
 use mps_core::io::{read_series, read_vtu, ReadError};
 use mps_core::measures::FlowMeasures;
+use mps_core::probes::pressures_at;
 use mps_core::{with_simulation, DynSimulation, ParticleKind, Particles};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -58,24 +59,8 @@ pub(crate) fn frame_measures<'py>(
     let case = &case.inner;
     let sim = DynSimulation::from_case(case);
     let n = with_simulation!(&sim, s => s.particles().len());
-    let kinds = kind
-        .as_array()
-        .iter()
-        .map(|&c| {
-            ParticleKind::from_code(i32::from(c))
-                .ok_or_else(|| PyValueError::new_err(format!("kind: unknown code {c}")))
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    let scalars = |name: &str, len: usize| -> PyResult<()> {
-        if len == n {
-            Ok(())
-        } else {
-            Err(PyValueError::new_err(format!(
-                "{name}: expected shape ({n},), got ({len},)"
-            )))
-        }
-    };
-    scalars("kind", kinds.len())?;
+    let kinds = kinds_of(&kind, n)?;
+    let scalars = scalars_of(n);
     scalars("pressure", pressure.len())?;
     scalars("number_density", number_density.len())?;
     scalars("surface", surface.len())?;
@@ -91,6 +76,72 @@ pub(crate) fn frame_measures<'py>(
         FlowMeasures::of_state(&state, s.parameters(), case.tanks().first())
     });
     measures_dict(py, &m)
+}
+
+/// What a pressure probe at each of `points` (float64 (M, D)) reads in a frame of a run of
+/// `case` [Pa], float64 (M,) (`mps_core::probes::pressures_at`): the frame's positions float64
+/// (N, D), kind codes int8 and pressure float64 (N,).
+#[pyfunction]
+pub(crate) fn frame_pressure_at<'py>(
+    py: Python<'py>,
+    case: &PyCase,
+    positions: PyReadonlyArray2<'_, f64>,
+    kind: PyReadonlyArray1<'_, i8>,
+    pressure: PyReadonlyArray1<'_, f64>,
+    points: PyReadonlyArray2<'_, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let case = &case.inner;
+    let n = kind.len();
+    let kinds = kinds_of(&kind, n)?;
+    scalars_of(n)("pressure", pressure.len())?;
+    fn read<const D: usize>(
+        positions: &PyReadonlyArray2<'_, f64>,
+        kinds: Vec<ParticleKind>,
+        pressure: &PyReadonlyArray1<'_, f64>,
+        points: &PyReadonlyArray2<'_, f64>,
+        spacing: f64,
+    ) -> PyResult<Vec<f64>> {
+        let mut state = Particles::new(
+            vectors_of::<D>(positions, Some(kinds.len()), "positions")?,
+            kinds,
+        );
+        state.pressure = pressure.as_array().to_vec();
+        let points = vectors_of::<D>(points, None, "points")?;
+        Ok(pressures_at(&state, &points, spacing))
+    }
+    let values = if case.dimension() == 2 {
+        read::<2>(&positions, kinds, &pressure, &points, case.spacing())?
+    } else {
+        read::<3>(&positions, kinds, &pressure, &points, case.spacing())?
+    };
+    Ok(PyArray1::from_vec(py, values))
+}
+
+/// The particle kinds of int8 codes, `n` of them; `ValueError` for an unknown code or another
+/// length.
+fn kinds_of(kind: &PyReadonlyArray1<'_, i8>, n: usize) -> PyResult<Vec<ParticleKind>> {
+    scalars_of(n)("kind", kind.len())?;
+    kind.as_array()
+        .iter()
+        .map(|&c| {
+            ParticleKind::from_code(i32::from(c))
+                .ok_or_else(|| PyValueError::new_err(format!("kind: unknown code {c}")))
+        })
+        .collect()
+}
+
+/// A check that an array named `name` of length `len` has `n` entries (`ValueError` naming the
+/// expected shape).
+fn scalars_of(n: usize) -> impl Fn(&str, usize) -> PyResult<()> {
+    move |name, len| {
+        if len == n {
+            Ok(())
+        } else {
+            Err(PyValueError::new_err(format!(
+                "{name}: expected shape ({n},), got ({len},)"
+            )))
+        }
+    }
 }
 
 /// A `FlowMeasures` as a dict.

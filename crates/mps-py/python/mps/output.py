@@ -11,7 +11,7 @@ from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union, 
 import numpy as np
 import numpy.typing as npt
 
-from ._mps import Case, frame_measures, read_frame, read_pvd
+from ._mps import Case, frame_measures, frame_pressure_at, read_frame, read_pvd
 
 __all__ = ["Frame", "Output", "read_output", "read_series_csv"]
 
@@ -67,6 +67,19 @@ class Frame:
                 self.arrays["surface"],
             )
         )
+
+    def pressure_at(self, points: npt.NDArray[np.float64], case: Case) -> npt.NDArray[np.float64]:
+        """What a pressure probe at each of `points` (float64 (M, D)) reads in this frame of a run
+        of `case` [Pa], float64 (M,), as `Simulation.pressure_at` does (the frame needs the kind
+        and pressure fields)."""
+        points = np.ascontiguousarray(points, dtype=np.float64)
+        return frame_pressure_at(case, self.positions, self.arrays["kind"], self.arrays["pressure"], points)
+
+    def probes(self, case: Case) -> Dict[str, float]:
+        """What the pressure probes of `case` read in this frame [Pa], by name, as
+        `Simulation.probes()` does."""
+        points = np.array([p["point"] for p in case.probes], dtype=np.float64).reshape(-1, self.dimension)
+        return {p["name"]: float(v) for p, v in zip(case.probes, self.pressure_at(points, case))}
 
     def __repr__(self) -> str:
         return f"Frame(time={self.time}, path={str(self.path)!r}, arrays={sorted(self.arrays)})"
