@@ -152,6 +152,7 @@ def test_probes_and_gauges_read_what_their_series_rows_hold(tmp_path):
     points = np.array([p["point"] for p in case.probes] + [[5.0, 5.0]])
     at = sim.pressure_at(points)
     assert at.shape == (5,) and list(at[:4]) == list(probes.values()) and np.isnan(at[4])
+    assert sim.pressure_at(points.tolist())[0] == at[0]
     with pytest.raises(ValueError, match=r"points: expected shape \(N, 2\), got \(1, 3\)"):
         sim.pressure_at(np.zeros((1, 3)))
     # A frame written at this state reads the same.

@@ -13,7 +13,7 @@ use mps_core::probes::{gauge_readings, pressures_at, probe_readings};
 use mps_core::run::{Observer, RunControl, StopReason};
 use mps_core::scheme::StepReport;
 use mps_core::{with_simulation, DynSimulation, RunError, Simulation};
-use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
+use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike2, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -401,13 +401,13 @@ impl PySimulation {
         named(py, names, values)
     }
 
-    /// What a pressure probe at each of `points` (float64 (M, D)) reads now [Pa], float64 (M,):
-    /// the kernel-weighted mean of the fluid and wall pressures within 2.1 l0 of the point, NaN
-    /// where none is (`mps_core::probes::probe_pressure`).
+    /// What a pressure probe at each of `points` ((M, D), an array or nested lists) reads now
+    /// [Pa], float64 (M,): the kernel-weighted mean of the fluid and wall pressures within 2.1 l0
+    /// of the point, NaN where none is (`mps_core::probes::probe_pressure`).
     fn pressure_at<'py>(
         &self,
         py: Python<'py>,
-        points: PyReadonlyArray2<'_, f64>,
+        points: PyArrayLike2<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let spacing = self.case.spacing();
         let values = with_simulation!(&self.inner, s => {

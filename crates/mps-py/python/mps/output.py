@@ -68,12 +68,12 @@ class Frame:
             )
         )
 
-    def pressure_at(self, points: npt.NDArray[np.float64], case: Case) -> npt.NDArray[np.float64]:
-        """What a pressure probe at each of `points` (float64 (M, D)) reads in this frame of a run
-        of `case` [Pa], float64 (M,), as `Simulation.pressure_at` does (the frame needs the kind
-        and pressure fields)."""
-        points = np.ascontiguousarray(points, dtype=np.float64)
-        return frame_pressure_at(case, self.positions, self.arrays["kind"], self.arrays["pressure"], points)
+    def pressure_at(self, points: npt.ArrayLike, case: Case) -> npt.NDArray[np.float64]:
+        """What a pressure probe at each of `points` ((M, D), an array or nested lists) reads in
+        this frame of a run of `case` [Pa], float64 (M,), as `Simulation.pressure_at` does (the
+        frame needs the kind and pressure fields)."""
+        at = np.ascontiguousarray(points, dtype=np.float64)
+        return frame_pressure_at(case, self.positions, self.arrays["kind"], self.arrays["pressure"], at)
 
     def probes(self, case: Case) -> Dict[str, float]:
         """What the pressure probes of `case` read in this frame [Pa], by name, as
