@@ -152,6 +152,32 @@ fn fluid_and_an_obstacle_outside_every_tank_are_warned_about_by_check() {
     assert!(above("closed")[0].starts_with("geometry.fluid[1]: 8 of its 8 particles"));
 }
 
+/// `mps check`'s step count is the run's, for end times on, between and just past the steps,
+/// where the last one or two are shortened.
+#[test]
+fn the_fixed_step_count_is_the_steps_a_run_takes() {
+    let case = Case::from_toml(GOOD, "good", Path::new(".")).unwrap();
+    for end in [0.01, 0.0105, 0.0109999, 0.0110001, 0.0119, 0.012] {
+        let setting = mps_core::case::parse_override(&format!("time.end={end}")).unwrap();
+        let case = case.replace(&[setting]).unwrap();
+        let mut sim = DynSimulation::from_case(&case);
+        let steps = with_simulation!(&mut sim, s => {
+            while !s.finished() {
+                s.step().unwrap();
+            }
+            s.step_count()
+        });
+        assert_eq!(case.time_step().fixed_step_count(end), Some(steps), "{end}");
+    }
+    let text = mps_cli::check(&common::root().join("cases/dam_break_2d.toml"), &[]).unwrap();
+    assert!(
+        text.contains("\n  2000 steps to time.end = 2 s, 101 frames\n"),
+        "{text}"
+    );
+    assert_eq!(mps_core::io::frame_count(11, 20), 2);
+    assert_eq!(mps_core::io::frame_count(40, 20), 3);
+}
+
 #[test]
 fn solver_kind_defaults_to_cg_within_a_solver_table() {
     let case = Case::from_toml(

@@ -368,6 +368,14 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
             three_decimals(courant)
         );
     }
+    if let Some(steps) = sim.time_step().fixed_step_count(case.end_time()) {
+        let _ = writeln!(
+            t,
+            "  {steps} steps to time.end = {} s, {} frames",
+            short(case.end_time()),
+            mps_core::io::frame_count(steps, case.output_interval())
+        );
+    }
     for warning in case.warnings().into_iter().chain(sim.courant_warning()) {
         let _ = writeln!(t, "  warning: {warning}");
     }

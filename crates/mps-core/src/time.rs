@@ -51,6 +51,32 @@ impl TimeStepping {
         })
     }
 
+    /// The steps a run of a fixed step takes from 0 to `end` \[s\] (its clock: step `k` ends at
+    /// `k·Δt`, the last one or two shortened by [`TimeStepping::dt`]); `None` for an adaptive step,
+    /// or beyond 2⁵³ steps.
+    pub fn fixed_step_count(&self, end: f64) -> Option<u64> {
+        let TimeStepping::Fixed { dt: fixed } = *self else {
+            return None;
+        };
+        let whole = (end / fixed).floor();
+        if !(whole < 2f64.powi(53)) {
+            return None;
+        }
+        // Every step but the last few is whole, with more than two steps left: start there.
+        let mut steps = (whole as u64).saturating_sub(3);
+        let mut time = steps as f64 * fixed;
+        while time < end * (1.0 - 1e-12) {
+            let dt = self.dt(0.0, 1.0, 0.0, end - time);
+            steps += 1;
+            time = if dt == fixed {
+                steps as f64 * fixed
+            } else {
+                time + dt
+            };
+        }
+        Some(steps)
+    }
+
     /// `Δt` for a step starting with fluid speed `max_speed`, with `remaining` seconds to the end:
     /// the step lands on the end when less than a step is left, and when less than two steps are
     /// left the last two share the remainder equally, so that no step is shorter than half a step

@@ -232,6 +232,13 @@ impl FrameWriter {
     }
 }
 
+/// The frames [`FrameOutput`] writes over a run of `steps` steps from the start, every
+/// `interval` steps: the initial state, each multiple of `interval`, and the final state.
+pub fn frame_count(steps: u64, interval: u64) -> u64 {
+    let interval = interval.max(1);
+    1 + steps / interval + u64::from(!steps.is_multiple_of(interval))
+}
+
 /// The frame rule of a run as an [`Observer`]: the initial state, every `interval` steps, and the
 /// final state; on failure a diagnostic frame ([`FrameWriter::write_diagnostic`]).
 #[derive(Debug)]

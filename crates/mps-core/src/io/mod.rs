@@ -18,7 +18,7 @@ mod vtu;
 pub use case_output::CaseOutput;
 pub use chart::{draw_chart, Chart, Curve};
 pub use folder::{Claim, OutputFolder, MANIFEST};
-pub use frames::{FrameOutput, FrameWriter, HDF5_AVAILABLE};
+pub use frames::{frame_count, FrameOutput, FrameWriter, HDF5_AVAILABLE};
 #[cfg(feature = "hdf5")]
 pub use h5part::{write_h5part_frame, write_h5part_index, TIME_ATTRIBUTE};
 pub use pvd::Series;
