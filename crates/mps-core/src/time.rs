@@ -59,7 +59,7 @@ impl TimeStepping {
             return None;
         };
         let whole = (end / fixed).floor();
-        if !(whole < 2f64.powi(53)) {
+        if whole >= 2f64.powi(53) {
             return None;
         }
         // Every step but the last few is whole, with more than two steps left: start there.
