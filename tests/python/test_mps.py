@@ -157,7 +157,8 @@ def test_probes_and_gauges_read_what_their_series_rows_hold(tmp_path):
         sim.pressure_at(np.zeros((1, 3)))
     # A frame written at this state reads the same.
     frame = mps.read_output(tmp_path)[-1]
-    assert frame.time == sim.time and frame.probes(case) == probes
+    assert frame.time == sim.time and frame.probes(case) == probes and frame.gauges(case) == read
+    assert case.gauges[1] == {"name": "g2", "x": 1.3, "z": None, "floor": 0.0, "reading": "wetted_length"}
     assert list(frame.pressure_at(points, case)[:4]) == list(probes.values())
 
 

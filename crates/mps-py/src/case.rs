@@ -173,6 +173,26 @@ impl PyCase {
             .collect()
     }
 
+    /// The wave gauges, resolved: `[{"name": .., "x": .., "z": .. (None in 2D), "floor": ..,
+    /// "reading": "surface" | "wetted_length"}, ...]` [m], in the case's order (`floor`: the
+    /// centre height of the floor's inner wall row).
+    #[getter]
+    fn gauges<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .gauges()
+            .iter()
+            .map(|g| {
+                let d = PyDict::new(py);
+                d.set_item("name", &g.name)?;
+                d.set_item("x", g.x)?;
+                d.set_item("z", g.z)?;
+                d.set_item("floor", g.floor)?;
+                d.set_item("reading", g.reading.name())?;
+                Ok(d)
+            })
+            .collect()
+    }
+
     /// Particle counts by kind: `{"fluid": .., "wall": .., "dummy": .., "total": ..}`.
     #[getter]
     fn particle_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

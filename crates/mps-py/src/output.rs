@@ -3,9 +3,10 @@
 
 use crate::case::PyCase;
 use crate::operators::vectors_of;
+use mps_core::case::Case;
 use mps_core::io::{read_series, read_vtu, ReadError};
 use mps_core::measures::FlowMeasures;
-use mps_core::probes::pressures_at;
+use mps_core::probes::{gauge_readings, pressures_at};
 use mps_core::{with_simulation, DynSimulation, ParticleKind, Particles};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -90,31 +91,70 @@ pub(crate) fn frame_pressure_at<'py>(
     pressure: PyReadonlyArray1<'_, f64>,
     points: PyReadonlyArray2<'_, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let case = &case.inner;
-    let n = kind.len();
-    let kinds = kinds_of(&kind, n)?;
-    scalars_of(n)("pressure", pressure.len())?;
-    fn read<const D: usize>(
-        positions: &PyReadonlyArray2<'_, f64>,
-        kinds: Vec<ParticleKind>,
-        pressure: &PyReadonlyArray1<'_, f64>,
-        points: &PyReadonlyArray2<'_, f64>,
-        spacing: f64,
-    ) -> PyResult<Vec<f64>> {
-        let mut state = Particles::new(
-            vectors_of::<D>(positions, Some(kinds.len()), "positions")?,
-            kinds,
-        );
-        state.pressure = pressure.as_array().to_vec();
-        let points = vectors_of::<D>(points, None, "points")?;
-        Ok(pressures_at(&state, &points, spacing))
-    }
-    let values = if case.dimension() == 2 {
-        read::<2>(&positions, kinds, &pressure, &points, case.spacing())?
-    } else {
-        read::<3>(&positions, kinds, &pressure, &points, case.spacing())?
+    let spacing = case.inner.spacing();
+    let values = match frame_state(&case.inner, &positions, &kind, Some(&pressure))? {
+        FrameState::Two(s) => pressures_at(&s, &vectors_of(&points, None, "points")?, spacing),
+        FrameState::Three(s) => pressures_at(&s, &vectors_of(&points, None, "points")?, spacing),
     };
     Ok(PyArray1::from_vec(py, values))
+}
+
+/// What the wave gauges of `case` read in a frame of a run of it [m], in the case's order
+/// (`mps_core::probes::gauge_readings`): the frame's positions float64 (N, D) and kind codes int8
+/// (N,).
+#[pyfunction]
+pub(crate) fn frame_gauges(
+    case: &PyCase,
+    positions: PyReadonlyArray2<'_, f64>,
+    kind: PyReadonlyArray1<'_, i8>,
+) -> PyResult<Vec<f64>> {
+    let case = &case.inner;
+    let (gauges, spacing) = (case.gauges(), case.spacing());
+    Ok(match frame_state(case, &positions, &kind, None)? {
+        FrameState::Two(s) => gauge_readings(&s, gauges, spacing),
+        FrameState::Three(s) => gauge_readings(&s, gauges, spacing),
+    })
+}
+
+/// A frame's particles as the core's state, in the case's dimension.
+enum FrameState {
+    Two(Particles<2>),
+    Three(Particles<3>),
+}
+
+/// The state of a frame of a run of `case` (velocities, number densities and surface flags
+/// zero, and the pressure where not given): its positions float64 (N, D), kind codes int8 and
+/// pressure float64 (N,).
+fn frame_state(
+    case: &Case,
+    positions: &PyReadonlyArray2<'_, f64>,
+    kind: &PyReadonlyArray1<'_, i8>,
+    pressure: Option<&PyReadonlyArray1<'_, f64>>,
+) -> PyResult<FrameState> {
+    let n = kind.len();
+    let kinds = kinds_of(kind, n)?;
+    let pressure = match pressure {
+        Some(p) => {
+            scalars_of(n)("pressure", p.len())?;
+            p.as_array().to_vec()
+        }
+        None => vec![0.0; n],
+    };
+    fn state<const D: usize>(
+        positions: &PyReadonlyArray2<'_, f64>,
+        kinds: Vec<ParticleKind>,
+        pressure: Vec<f64>,
+    ) -> PyResult<Particles<D>> {
+        let position = vectors_of::<D>(positions, Some(kinds.len()), "positions")?;
+        let mut state = Particles::new(position, kinds);
+        state.pressure = pressure;
+        Ok(state)
+    }
+    Ok(if case.dimension() == 2 {
+        FrameState::Two(state(positions, kinds, pressure)?)
+    } else {
+        FrameState::Three(state(positions, kinds, pressure)?)
+    })
 }
 
 /// The particle kinds of int8 codes, `n` of them; `ValueError` for an unknown code or another

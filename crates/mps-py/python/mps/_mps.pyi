@@ -7,7 +7,7 @@ from typing import Any, Callable, Dict, List, Literal, Optional, Tuple, Union, f
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Case", "CaseError", "MpsError", "Operators", "RunError", "Simulation", "__version__", "frame_measures", "frame_pressure_at", "read_frame", "read_pvd", "sensor_measures"]
+__all__ = ["Case", "CaseError", "MpsError", "Operators", "RunError", "Simulation", "__version__", "frame_gauges", "frame_measures", "frame_pressure_at", "read_frame", "read_pvd", "sensor_measures"]
 
 __version__: str
 
@@ -51,6 +51,8 @@ class Case:
     def toml(self) -> str: ...
     @property
     def probes(self) -> List[Dict[str, Any]]: ...
+    @property
+    def gauges(self) -> List[Dict[str, Any]]: ...
     @property
     def particle_counts(self) -> Dict[str, int]: ...
     @property
@@ -140,6 +142,7 @@ class Operators:
 
 def read_pvd(path: Union[str, PathLike[str]]) -> List[Tuple[float, Path]]: ...
 def read_frame(path: Union[str, PathLike[str]]) -> Dict[str, npt.NDArray[np.float64]]: ...
+def frame_gauges(case: Case, positions: npt.NDArray[np.float64], kind: npt.NDArray[np.int8]) -> List[float]: ...
 def frame_pressure_at(
     case: Case,
     positions: npt.NDArray[np.float64],

@@ -11,7 +11,7 @@ from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union, 
 import numpy as np
 import numpy.typing as npt
 
-from ._mps import Case, frame_measures, frame_pressure_at, read_frame, read_pvd
+from ._mps import Case, frame_gauges, frame_measures, frame_pressure_at, read_frame, read_pvd
 
 __all__ = ["Frame", "Output", "read_output", "read_series_csv"]
 
@@ -80,6 +80,12 @@ class Frame:
         `Simulation.probes()` does."""
         points = np.array([p["point"] for p in case.probes], dtype=np.float64).reshape(-1, self.dimension)
         return {p["name"]: float(v) for p, v in zip(case.probes, self.pressure_at(points, case))}
+
+    def gauges(self, case: Case) -> Dict[str, float]:
+        """What the wave gauges of `case` read in this frame [m], by name, as `Simulation.gauges()`
+        does (the frame needs the kind field)."""
+        values = frame_gauges(case, self.positions, self.arrays["kind"])
+        return {g["name"]: v for g, v in zip(case.gauges, values)}
 
     def __repr__(self) -> str:
         return f"Frame(time={self.time}, path={str(self.path)!r}, arrays={sorted(self.arrays)})"
