@@ -736,8 +736,24 @@ fn run_summary_file_says_finished_or_failed_with_the_reason() {
     );
     let finished = summary(&out, "bad");
     assert!(
-        finished.contains("\"status\": \"finished\"") && finished.contains("\"steps\": 10"),
+        finished.contains("\"status\": \"finished\"")
+            && finished.contains("\"steps\": 10")
+            && finished.contains("\"warnings\": []"),
         "{finished}"
+    );
+    // What `mps check` warns of is kept with the run.
+    let late = write_case(
+        &dir,
+        &format!("{GOOD}[output]\nsnapshots = {{ times = [0.02] }}\n"),
+    );
+    let folder = ["--output", out.to_str().unwrap(), "--overwrite"];
+    assert_eq!(cli(&[&[late.to_str().unwrap()][..], &folder].concat()), 0);
+    let warned = summary(&out, "bad");
+    assert!(
+        warned.contains(
+            "\"warnings\": [\n    \"output.snapshots.times: 0.02 s is after time.end = 0.01 s"
+        ),
+        "{warned}"
     );
     let failing = write_case(
         &dir,

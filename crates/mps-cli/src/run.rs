@@ -196,8 +196,22 @@ fn run_simulation<const D: usize>(
     let frames = &output.frames;
     let wall_time = start.elapsed().as_secs_f64();
     let record = match &outcome {
-        Ok(reason) => RunRecord::of(sim, first_step, reason.name(), reason.describe(), wall_time),
-        Err(error) => RunRecord::of(sim, first_step, "failed", &error.to_string(), wall_time),
+        Ok(reason) => RunRecord::of(
+            case,
+            sim,
+            first_step,
+            reason.name(),
+            reason.describe(),
+            wall_time,
+        ),
+        Err(error) => RunRecord::of(
+            case,
+            sim,
+            first_step,
+            "failed",
+            &error.to_string(),
+            wall_time,
+        ),
     };
     record.write(folder, case.name())?;
     let reason = match outcome {

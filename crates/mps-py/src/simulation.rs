@@ -275,8 +275,8 @@ impl PySimulation {
         if output {
             let wall = clock.elapsed().as_secs_f64();
             let record = with_simulation!(&self.inner, s => match &outcome {
-                Ok(reason) => RunRecord::of(s, step, reason.name(), reason.describe(), wall),
-                Err(e) => RunRecord::of(s, step, "failed", &e.to_string(), wall),
+                Ok(reason) => RunRecord::of(&self.case, s, step, reason.name(), reason.describe(), wall),
+                Err(e) => RunRecord::of(&self.case, s, step, "failed", &e.to_string(), wall),
             });
             let (time, step) = self.time_and_step();
             record

@@ -1,5 +1,6 @@
 //! The machine-readable run summary `<name>_summary.json`, written when a run ends, however it ends.
 
+use crate::case::Case;
 use crate::error::RunError;
 use crate::simulation::Simulation;
 use std::io::Write;
@@ -29,12 +30,16 @@ pub struct RunRecord {
     pub wall_time: f64,
     /// The code version.
     pub version: String,
+    /// The case's warnings, as `mps check` prints them ([`Case::warnings`], then the time step's,
+    /// [`Simulation::courant_warning`]); empty when there are none.
+    pub warnings: Vec<String>,
 }
 
 impl RunRecord {
-    /// The record of `sim` after a run from step `first_step` that ended with `status` for
-    /// `reason`.
+    /// The record of `sim`, a simulation of `case`, after a run from step `first_step` that ended
+    /// with `status` for `reason`.
     pub fn of<const D: usize>(
+        case: &Case,
         sim: &Simulation<D>,
         first_step: u64,
         status: &str,
@@ -53,6 +58,11 @@ impl RunRecord {
             ghosts: s.ghosts,
             wall_time,
             version: env!("CARGO_PKG_VERSION").to_owned(),
+            warnings: case
+                .warnings()
+                .into_iter()
+                .chain(sim.courant_warning())
+                .collect(),
         }
     }
 
