@@ -178,6 +178,32 @@ fn the_fixed_step_count_is_the_steps_a_run_takes() {
     assert_eq!(mps_core::io::frame_count(40, 20), 3);
 }
 
+/// Every option set printed as a `[scheme]` table resolves to that set, from a file's text as
+/// from a setting; `mps sets` lists them and refuses an unknown name.
+#[test]
+fn each_option_set_as_a_scheme_table_resolves_to_that_set() {
+    use mps_core::case::SchemeOptions;
+    let case = Case::from_toml(GOOD, "good", Path::new(".")).unwrap();
+    let listed = mps_cli::sets(None).unwrap();
+    for (name, options) in SchemeOptions::option_sets() {
+        assert!(listed.lines().any(|line| line == name), "{listed}");
+        let table = SchemeOptions::option_set_table(name).unwrap();
+        let set = case
+            .replace(&[("scheme", toml::Value::Table(table))])
+            .unwrap();
+        assert_eq!(set.scheme(), options, "{name}");
+        let text = format!("{GOOD}{}", mps_cli::sets(Some(name)).unwrap());
+        let from_text = Case::from_toml(&text, "good", Path::new(".")).unwrap();
+        assert_eq!(from_text.scheme(), options, "{name}");
+    }
+    let unknown = mps_cli::sets(Some("nope")).unwrap_err().to_string();
+    assert!(
+        unknown.starts_with("no scheme option set is named \"nope\"; the sets: book, legacy"),
+        "{unknown}"
+    );
+    assert_eq!(cli(&["sets", "nope"]), 2);
+}
+
 #[test]
 fn solver_kind_defaults_to_cg_within_a_solver_table() {
     let case = Case::from_toml(

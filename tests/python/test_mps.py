@@ -270,6 +270,17 @@ def test_a_step_above_a_courant_number_of_one_is_warned_about_as_by_the_cli():
     assert message.startswith("time.step.dt = 0.004 s is a Courant number"), message
 
 
+def test_an_option_set_of_the_validation_matrix_sets_a_case_scheme():
+    names = mps.option_sets()
+    assert names[:3] == ["book", "legacy", "default"] and "free_slip_walls" in names
+    case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace({"scheme": mps.option_set("free_slip_walls")})
+    viscosity = case.parameters["scheme"]["artificial_viscosity"]
+    assert viscosity["walls"] == "free_slip" and viscosity["alpha"] == 0.01
+    assert "preset" not in mps.option_set("legacy") and mps.option_set("legacy")["weight"]["kind"] == "bounded"
+    with pytest.raises(ValueError, match='no scheme option set is named "nope"'):
+        mps.option_set("nope")
+
+
 def test_fluid_outside_every_tank_is_warned_about_when_the_simulation_is_made():
     case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace(
         {"geometry.fluid[1]": {"min": [1.5, 0.0], "max": [1.6, 0.1]}}

@@ -1,5 +1,5 @@
 //! The `mps` command line: argument parsing, running a case with progress and output, and the
-//! `check` command. Exit codes: 0 success, 1 the run failed, 2 bad usage, case file, output
+//! `check` and `sets` commands. Exit codes: 0 success, 1 the run failed, 2 bad usage, case file, output
 //! folder or restart, 130 / 143 stopped by Ctrl-C / SIGTERM (after the step in progress, with
 //! the final frame, a checkpoint and the summary).
 
@@ -10,6 +10,7 @@ mod run;
 pub use run::{check, run, RunOptions, RunSummary};
 
 use clap::{Parser, Subcommand};
+use mps_core::case::SchemeOptions;
 use mps_core::run::StopReason;
 use std::ffi::OsString;
 use std::path::PathBuf;
@@ -43,6 +44,12 @@ enum Command {
         /// Set a case-file key first, e.g. `--set time.end=0.5` (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+    },
+    /// List the scheme option sets of the validation matrix (`docs/validation.md`), or print one
+    /// as a case file's `[scheme]` table with every key set.
+    Sets {
+        /// The set to print (without it, the list of names).
+        name: Option<String>,
     },
 }
 
@@ -91,6 +98,12 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
             check(&case, &set).map(|text| print!("{text}")).map(|()| 0),
             true,
         ),
+        Some(Command::Sets { name }) => (
+            sets(name.as_deref())
+                .map(|text| print!("{text}"))
+                .map(|()| 0),
+            true,
+        ),
         Some(Command::Run(args)) => run_command(args),
         None => run_command(cli.run),
     };
@@ -116,6 +129,24 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
                 1
             }
         }
+    }
+}
+
+/// The names of the scheme option sets, one a line, or the set `name` as a `[scheme]` table; an
+/// unknown name is an error listing the names.
+pub fn sets(name: Option<&str>) -> anyhow::Result<String> {
+    let names: Vec<&str> = SchemeOptions::option_sets()
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
+    match name {
+        None => Ok(names.iter().map(|n| format!("{n}\n")).collect()),
+        Some(name) => SchemeOptions::option_set_text(name).ok_or_else(|| {
+            anyhow::anyhow!(
+                "no scheme option set is named {name:?}; the sets: {}",
+                names.join(", ")
+            )
+        }),
     }
 }
 

@@ -246,3 +246,25 @@ impl PyCase {
         )
     }
 }
+
+/// The names of the scheme option sets of the validation matrix (`docs/validation.md`).
+#[pyfunction]
+pub(crate) fn option_sets() -> Vec<&'static str> {
+    mps_core::case::SchemeOptions::option_sets()
+        .into_iter()
+        .map(|(name, _)| name)
+        .collect()
+}
+
+/// The option set `name` as a case file's complete `[scheme]` table, a dict (every key set), for
+/// `case.replace({"scheme": mps.option_set(name)})`; `ValueError` for an unknown name.
+#[pyfunction]
+pub(crate) fn option_set<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+    let table = mps_core::case::SchemeOptions::option_set_table(name).ok_or_else(|| {
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "no scheme option set is named {name:?}; the sets: {}",
+            option_sets().join(", ")
+        ))
+    })?;
+    to_python(py, &toml::Value::Table(table))
+}

@@ -357,6 +357,22 @@ impl SchemeOptions {
             .find_map(|(n, options)| (n == name).then_some(options))
     }
 
+    /// The option set `name` of [`SchemeOptions::option_sets`] as a case file's complete
+    /// `[scheme]` table: every key set, no `preset` (with every key set, it would be a label
+    /// only). `None` for a name that is not a set's.
+    pub fn option_set_table(name: &str) -> Option<toml::Table> {
+        let mut table = super::tables::scheme_table(&Self::option_set(name)?, Preset::Default);
+        table.remove("preset");
+        Some(table)
+    }
+
+    /// [`SchemeOptions::option_set_table`] as case-file TOML: a `[scheme]` header and a line a
+    /// key, as `mps check` prints the resolved tables.
+    pub fn option_set_text(name: &str) -> Option<String> {
+        let table = Self::option_set_table(name)?;
+        Some(super::tables::text(&[("scheme", table)]))
+    }
+
     /// The options of a preset.
     pub fn preset(preset: Preset) -> SchemeOptions {
         match preset {

@@ -20,6 +20,8 @@ from ._mps import (
     RunError,
     Simulation,
     __version__,
+    option_set,
+    option_sets,
     sensor_measures,
 )
 from .output import Frame, Output, read_output, read_series_csv
@@ -34,6 +36,8 @@ __all__ = [
     "RunError",
     "Simulation",
     "__version__",
+    "option_set",
+    "option_sets",
     "read_output",
     "read_series_csv",
     "sensor_measures",
