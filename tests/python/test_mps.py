@@ -289,6 +289,7 @@ def test_fluid_outside_every_tank_is_warned_about_when_the_simulation_is_made():
         mps.Simulation(case, threads=1)
     (message,) = [str(w.message) for w in warned]
     assert message.startswith("geometry.fluid[1]: 100 of its 100 particles lie in no tank"), message
+    assert case.warnings == [message] and mps.Case.from_toml(case_path("dam_break_2d.toml")).warnings == []
 
 
 def test_a_run_with_output_warns_of_a_snapshot_after_the_end_time_as_the_cli_does(tmp_path):

@@ -157,6 +157,14 @@ impl PyCase {
         self.inner.source()
     }
 
+    /// What `mps check` warns of for the case, one message each (fluid outside every tank, an
+    /// obstacle in no tank, a snapshot after `time.end`; a fixed step's Courant number is
+    /// `Simulation`'s warning): `mps_core::case::Case::warnings`.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.inner.warnings()
+    }
+
     /// The pressure probes, resolved: `[{"name": .., "point": [x, y(, z)]}, ...]` [m], in the
     /// case's order (a wall sensor's point is on the wall face).
     #[getter]
