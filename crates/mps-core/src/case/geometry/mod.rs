@@ -434,12 +434,12 @@ mod tests {
             max: vec![0.25, 0.5, 0.1],
         }];
         let bare = counts(&generate::<3>(l0, &only(&tank3), &fluid3));
-        let with = Solids {
+        let with3 = Solids {
             tanks: &tank3,
             obstacles: std::slice::from_ref(&obstacle3),
         };
         assert_eq!(
-            counts(&generate::<3>(l0, &with, &fluid3)),
+            counts(&generate::<3>(l0, &with3, &fluid3)),
             [bare[0], bare[1] + 120, bare[2]]
         );
         // Fluid over the obstacle is found and named.
@@ -447,10 +447,6 @@ mod tests {
             min: vec![0.45, 0.0],
             max: vec![0.52, 0.1],
         }];
-        let with = Solids {
-            tanks: &tank,
-            obstacles: std::slice::from_ref(&obstacle),
-        };
         let found = fluid_over_walls::<2>(l0, &with, &over).unwrap();
         assert_eq!(found.solid, "geometry.obstacle[0]");
         assert!((found.point[0] - 0.51).abs() < 1e-12 && (found.point[1] - 0.01).abs() < 1e-12);
