@@ -195,7 +195,20 @@ fn each_option_set_as_a_scheme_table_resolves_to_that_set() {
         let text = format!("{GOOD}{}", mps_cli::sets(Some(name)).unwrap());
         let from_text = Case::from_toml(&text, "good", Path::new(".")).unwrap();
         assert_eq!(from_text.scheme(), options, "{name}");
+        assert_eq!(options.set_name(), Some(name));
     }
+    let check =
+        |set: &[String]| mps_cli::check(&common::root().join("cases/dam_break_2d.toml"), set);
+    assert!(check(&[]).unwrap().contains(
+        "\n  the scheme is the validation matrix's option set default (docs/validation.md §7)\n"
+    ));
+    let slip = check(&["scheme.artificial_viscosity.walls=\"free_slip\"".to_owned()]).unwrap();
+    assert!(slip.contains("option set free_slip_walls"), "{slip}");
+    let other = check(&["scheme.compressibility=1e-7".to_owned()]).unwrap();
+    assert!(
+        other.contains("the scheme is none of the validation matrix's option sets"),
+        "{other}"
+    );
     let unknown = mps_cli::sets(Some("nope")).unwrap_err().to_string();
     assert!(
         unknown.starts_with("no scheme option set is named \"nope\"; the sets: book, legacy"),

@@ -374,6 +374,16 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     for line in case.resolved_tables().lines() {
         let _ = writeln!(t, "    {line}");
     }
+    let _ = match case.scheme().set_name() {
+        Some(name) => writeln!(
+            t,
+            "  the scheme is the validation matrix's option set {name} (docs/validation.md §7)"
+        ),
+        None => writeln!(
+            t,
+            "  the scheme is none of the validation matrix's option sets (mps sets lists them)"
+        ),
+    };
     let speed = sim.free_fall_speed();
     if let Some(courant) = sim.time_step().courant_number(speed, p.spacing) {
         let _ = writeln!(

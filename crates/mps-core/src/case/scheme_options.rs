@@ -357,6 +357,14 @@ impl SchemeOptions {
             .find_map(|(n, options)| (n == name).then_some(options))
     }
 
+    /// The name of the option set of [`SchemeOptions::option_sets`] these options are, if any
+    /// (the first, where two sets are equal).
+    pub fn set_name(&self) -> Option<&'static str> {
+        Self::option_sets()
+            .into_iter()
+            .find_map(|(name, options)| (options == *self).then_some(name))
+    }
+
     /// The option set `name` of [`SchemeOptions::option_sets`] as a case file's complete
     /// `[scheme]` table: every key set, no `preset` (with every key set, it would be a label
     /// only). `None` for a name that is not a set's.
