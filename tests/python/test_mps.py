@@ -274,6 +274,9 @@ def test_an_option_set_of_the_validation_matrix_sets_a_case_scheme():
     names = mps.option_sets()
     assert names[:3] == ["book", "legacy", "default"] and "free_slip_walls" in names
     case = mps.Case.from_toml(case_path("dam_break_2d.toml")).replace({"scheme": mps.option_set("free_slip_walls")})
+    assert case.option_set == "free_slip_walls"
+    assert mps.Case.from_toml(case_path("dam_break_2d_book.toml")).option_set == "book"
+    assert case.replace({"scheme.compressibility": 1e-7}).option_set is None
     viscosity = case.parameters["scheme"]["artificial_viscosity"]
     assert viscosity["walls"] == "free_slip" and viscosity["alpha"] == 0.01
     assert "preset" not in mps.option_set("legacy") and mps.option_set("legacy")["weight"]["kind"] == "bounded"

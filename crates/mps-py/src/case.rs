@@ -157,6 +157,13 @@ impl PyCase {
         self.inner.source()
     }
 
+    /// The name of the validation matrix's option set the resolved scheme is (`mps.option_sets()`),
+    /// or None, as `mps check` says.
+    #[getter]
+    fn option_set(&self) -> Option<&'static str> {
+        self.inner.scheme().set_name()
+    }
+
     /// What `mps check` warns of for the case, one message each (fluid outside every tank, an
     /// obstacle in no tank, a snapshot after `time.end`; a fixed step's Courant number is
     /// `Simulation`'s warning): `mps_core::case::Case::warnings`.
