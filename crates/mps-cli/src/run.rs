@@ -186,7 +186,7 @@ fn run_simulation<const D: usize>(
         stop: options.stop.as_deref(),
         ..Default::default()
     };
-    for warning in case.warnings().into_iter().chain(sim.courant_warning()) {
+    for warning in sim.warnings(case) {
         eprintln!("warning: {warning}");
     }
     let first_step = sim.step_count();
@@ -400,7 +400,7 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
             mps_core::io::frame_count(steps, case.output_interval())
         );
     }
-    for warning in case.warnings().into_iter().chain(sim.courant_warning()) {
+    for warning in sim.warnings(case) {
         let _ = writeln!(t, "  warning: {warning}");
     }
     let _ = writeln!(

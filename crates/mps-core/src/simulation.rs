@@ -283,6 +283,15 @@ impl<const D: usize> Simulation<D> {
             .courant_warning(self.free_fall_speed, self.parameters.spacing)
     }
 
+    /// What `case`, the case of this simulation, warns of ([`Case::warnings`]), then the time
+    /// step's warning: what `mps check` prints and a run's summary keeps.
+    pub fn warnings(&self, case: &Case) -> Vec<String> {
+        case.warnings()
+            .into_iter()
+            .chain(self.courant_warning())
+            .collect()
+    }
+
     /// End time \[s\].
     pub fn end_time(&self) -> f64 {
         self.end_time

@@ -30,8 +30,8 @@ pub struct RunRecord {
     pub wall_time: f64,
     /// The code version.
     pub version: String,
-    /// The case's warnings, as `mps check` prints them ([`Case::warnings`], then the time step's,
-    /// [`Simulation::courant_warning`]); empty when there are none.
+    /// The case's warnings, as `mps check` prints them ([`Simulation::warnings`]); empty when
+    /// there are none.
     pub warnings: Vec<String>,
 }
 
@@ -58,11 +58,7 @@ impl RunRecord {
             ghosts: s.ghosts,
             wall_time,
             version: env!("CARGO_PKG_VERSION").to_owned(),
-            warnings: case
-                .warnings()
-                .into_iter()
-                .chain(sim.courant_warning())
-                .collect(),
+            warnings: sim.warnings(case),
         }
     }
 
