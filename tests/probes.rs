@@ -65,7 +65,11 @@ fn still_water(
          [[probes.pressure]]\nname = \"three_quarters\"\npoint = {}\n\
          [[probes.pressure]]\nname = \"corner\"\nwall = \"x_min\"\nheight = 0.0\n\
          [[probes.gauge]]\nname = \"centre\"\nx = 0.1\n{z}\
-         [[probes.gauge]]\nname = \"wetted\"\nx = 0.1\n{z}reading = \"wetted_length\"\n",
+         [[probes.gauge]]\nname = \"wetted\"\nx = 0.1\n{z}reading = \"wetted_length\"\n\
+         [[probes.force]]\nname = \"floor\"\nwall = \"floor\"\n\
+         [[probes.force]]\nname = \"left\"\nwall = \"x_min\"\n\
+         [[probes.force]]\nname = \"right\"\nwall = \"x_max\"\n\
+         [[probes.force]]\nname = \"lid\"\nwall = \"lid\"\n",
         centre(floor_face + 0.75 * depth),
         centre(floor_face + 0.25 * depth)
     );
@@ -152,6 +156,7 @@ fn still_water(
         "{label} gauge: surface {surface:.5} m, wetted length {wetted:.5} m against the initial \
          depth {depth} m"
     );
+    still_water_forces(&label, &folder, d, depth, rho_g, &mean);
     let (diagnostics, steps) = series(&folder.join("still_diagnostics.csv"));
     assert_eq!(diagnostics[2], "dt_s");
     assert_eq!(diagnostics.last().unwrap(), "step_wall_s");
@@ -183,6 +188,63 @@ fn still_water(
         "floor pressure noise over 5 % of ρgH"
     );
     std::fs::remove_dir_all(folder).unwrap();
+}
+
+/// The force probes of [`still_water`]'s run in `folder` against still water `depth` deep in its
+/// tank 0.2 m wide (and deep, in 3D): the floor carries the water's weight `ρ g H A` down, each
+/// side wall `ρ g H²/2` per metre of its width outwards, within 3 %, every other component and the
+/// dry lid nothing (`mean`: a column's mean once settled).
+fn still_water_forces(
+    label: &str,
+    folder: &Path,
+    d: usize,
+    depth: f64,
+    rho_g: f64,
+    mean: &dyn Fn(&[Vec<f64>], usize) -> f64,
+) {
+    let (header, rows) = series(&folder.join("still_forces.csv"));
+    let unit = if d == 2 { "N_per_m" } else { "N" };
+    let width: f64 = 0.2;
+    let across = width.powi(d as i32 - 2);
+    let weight = rho_g * depth * width * across;
+    let side = 0.5 * rho_g * depth * depth * across;
+    let expected = [
+        ("floor", 1, -weight),
+        ("left", 0, -side),
+        ("right", 0, side),
+        ("lid", 1, 0.0),
+    ];
+    for (name, axis, want) in expected {
+        for component in 0..d {
+            let column_name = format!("{name}_F{}_{unit}", ["x", "y", "z"][component]);
+            let column = header
+                .iter()
+                .position(|c| *c == column_name)
+                .unwrap_or_else(|| panic!("{column_name} in {header:?}"));
+            let read = mean(&rows, column);
+            if component == axis {
+                println!(
+                    "{label} {column_name}: {read:.2} against {want:.2} ({:+.2} %)",
+                    if want == 0.0 {
+                        0.0
+                    } else {
+                        100.0 * (read / want - 1.0)
+                    }
+                );
+                let tolerance = if want == 0.0 {
+                    1e-9 * weight
+                } else {
+                    0.03 * want.abs()
+                };
+                assert!(
+                    (read - want).abs() <= tolerance,
+                    "{label} {column_name}: {read} against {want}"
+                );
+            } else {
+                assert!(read.abs() < 1e-9 * weight, "{label} {column_name}: {read}");
+            }
+        }
+    }
 }
 
 // The target is 5 % of ρ g (H − y). With the case's options (the default's) the probes meet it,

@@ -437,13 +437,18 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
             snapshots.size.1
         );
     }
-    if !case.probes().is_empty() || !case.gauges().is_empty() || case.diagnostics() {
+    if !case.probes().is_empty()
+        || !case.gauges().is_empty()
+        || !case.forces().is_empty()
+        || case.diagnostics()
+    {
         let _ = writeln!(
             t,
-            "  probes {}: {} pressure, {} wave gauge, diagnostics {}",
+            "  probes {}: {} pressure, {} wave gauge, {} force, diagnostics {}",
             every(case.probe_interval()),
             case.probes().len(),
             case.gauges().len(),
+            case.forces().len(),
             if case.diagnostics() { "on" } else { "off" }
         );
     }
@@ -459,6 +464,20 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
             short(g.x),
             short(g.floor),
             g.reading.name()
+        );
+    }
+    for f in case.forces() {
+        let (unit, area) = match case.dimension() {
+            2 => ("N per metre of depth", "m"),
+            _ => ("N", "m²"),
+        };
+        let _ = writeln!(
+            t,
+            "    force {} on {} [{unit}]: {} face elements, {} {area} wetted",
+            f.name,
+            f.solid,
+            f.elements.len(),
+            short(f.wetted_area())
         );
     }
     let _ = writeln!(

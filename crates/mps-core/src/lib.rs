@@ -20,6 +20,7 @@ pub mod checkpoint;
 pub mod collision;
 pub mod domain;
 pub mod error;
+pub mod forces;
 pub mod free_surface;
 pub mod io;
 pub mod martin_moyce;

@@ -8,9 +8,12 @@
 //! front of the centres of the inner wall row, at its height above the floor face (`wall =` in a
 //! case file's `[[probes.pressure]]`, `docs/case-file.md`).
 
+mod cells;
+
 use crate::measures::{bulk_fluid, CONNECTIVITY_RADIUS};
 use crate::particles::{ParticleKind, Particles, Vector};
 use crate::weight::WeightFunction;
+use cells::PressureCells;
 use rayon::prelude::*;
 
 /// The probe's effective radius in l0.
@@ -27,21 +30,30 @@ pub struct PressureProbe {
     pub point: Vec<f64>,
 }
 
-/// The probe reading at `point` (see the module doc).
+/// The probe reading at `point` (see the module doc), looking at every particle.
 pub fn probe_pressure<const D: usize>(
     particles: &Particles<D>,
     point: &Vector<D>,
     spacing: f64,
+) -> f64 {
+    let all = (0..particles.len()).filter(|&i| particles.kind[i].has_pressure());
+    weighted_average(particles, point, spacing, all)
+}
+
+/// `Σ w p / Σ w` over those of `candidates` (fluid and wall particles, in ascending order) within
+/// the probe's radius of `point`; NaN when none is.
+fn weighted_average<const D: usize>(
+    particles: &Particles<D>,
+    point: &Vector<D>,
+    spacing: f64,
+    candidates: impl Iterator<Item = usize>,
 ) -> f64 {
     let radius = PROBE_RADIUS * spacing;
     let weight = WeightFunction::Bounded {
         min_distance: PROBE_MIN_DISTANCE * spacing,
     };
     let (mut weighted, mut total) = (0.0, 0.0);
-    for i in 0..particles.len() {
-        if !particles.kind[i].has_pressure() {
-            continue;
-        }
+    for i in candidates {
         let r = (particles.position[i] - point).norm();
         if r < radius {
             let w = weight.eval(r, radius);
@@ -56,17 +68,27 @@ pub fn probe_pressure<const D: usize>(
     }
 }
 
-/// The probe reading ([`probe_pressure`]) at each of `points` \[Pa\]: the points in parallel,
-/// each one's sum over the particles in their order, so the same to the bit for any thread count.
+/// The probe reading ([`probe_pressure`]) at each of `points` \[Pa\]: the points in parallel, each
+/// from the particles in the cells around it (the particles binned once), summed in their order,
+/// so the same to the bit as [`probe_pressure`] and for any thread count.
 pub fn pressures_at<const D: usize>(
     particles: &Particles<D>,
     points: &[Vector<D>],
     spacing: f64,
 ) -> Vec<f64> {
-    points
-        .par_iter()
-        .map(|point| probe_pressure(particles, point, spacing))
-        .collect()
+    match PressureCells::new(particles, PROBE_RADIUS * spacing) {
+        Some(cells) => points
+            .par_iter()
+            .map(|point| {
+                let near = cells.around(point).into_iter().map(|i| i as usize);
+                weighted_average(particles, point, spacing, near)
+            })
+            .collect(),
+        None => points
+            .par_iter()
+            .map(|point| probe_pressure(particles, point, spacing))
+            .collect(),
+    }
 }
 
 /// What each of `probes` reads now \[Pa\], in their order: a row of the pressure series
@@ -246,6 +268,65 @@ mod tests {
             point: vec![0.1, 0.0],
         };
         assert_eq!(probe_readings(&s, &[probe.clone(), probe], l0), [p, p]);
+    }
+
+    /// Scattered particles of every kind and points inside, at the edge of and beyond them: the
+    /// binned readings are those of the scan over every particle, to the bit, also when one
+    /// particle thrown far away makes the cells too many and every particle is scanned.
+    #[test]
+    fn readings_from_the_cells_are_those_of_the_scan_over_every_particle_2d_and_3d() {
+        fn check<const D: usize>(thrown: bool) {
+            let l0 = 0.1;
+            let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+            let mut uniform = move || {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                (seed >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let kinds = [
+                ParticleKind::Fluid,
+                ParticleKind::Wall,
+                ParticleKind::DummyWall,
+                ParticleKind::Ghost,
+            ];
+            let n = 400;
+            let position: Vec<Vector<D>> = (0..n)
+                .map(|_| Vector::<D>::from_fn(|_, _| 1.5 * uniform()))
+                .collect();
+            let kind = (0..n).map(|i| kinds[i % 7 % 4]).collect();
+            let mut s = Particles::new(position, kind);
+            for i in 0..n {
+                s.pressure[i] = 1000.0 * uniform() - 100.0;
+            }
+            if thrown {
+                s.position[0] = Vector::<D>::from_element(1e6);
+            }
+            s.position[5] = Vector::<D>::from_element(f64::NAN);
+            let points: Vec<Vector<D>> = (0..300)
+                .map(|_| Vector::<D>::from_fn(|_, _| 2.2 * uniform() - 0.35))
+                .collect();
+            let binned = pressures_at(&s, &points, l0);
+            let mut read = 0;
+            for (point, &value) in points.iter().zip(&binned) {
+                let scanned = probe_pressure(&s, point, l0);
+                assert_eq!(
+                    value.to_bits(),
+                    scanned.to_bits(),
+                    "{point:?}: {value} against {scanned}"
+                );
+                read += usize::from(value.is_finite());
+            }
+            assert!(
+                read > 50 && read < 300,
+                "{D}D: {read} of 300 points in range"
+            );
+            assert_eq!(PressureCells::new(&s, PROBE_RADIUS * l0).is_none(), thrown);
+        }
+        for thrown in [false, true] {
+            check::<2>(thrown);
+            check::<3>(thrown);
+        }
     }
 
     #[test]

@@ -3,6 +3,8 @@
 //!
 //! - `<case>_pressure.csv`: the pressure probes ([`crate::probes::probe_readings`]) \[Pa\];
 //! - `<case>_gauges.csv`: the wave gauges ([`crate::probes::gauge_readings`]) \[m\];
+//! - `<case>_forces.csv`: the force probes ([`crate::forces::force_readings`]), a column per
+//!   component \[N; N per metre of depth in 2D\];
 //! - `<case>_diagnostics.csv`: the step's Δt, the flow measures of the first tank
 //!   ([`crate::measures::FlowMeasures`]), ghosts, the CG iterations and residual, and the step's
 //!   wall time (the one column that differs between two runs of the same case).
@@ -12,6 +14,7 @@
 
 use crate::case::{Case, Tank};
 use crate::error::RunError;
+use crate::forces::{force_readings, ForceProbe};
 use crate::measures::FlowMeasures;
 use crate::probes::{gauge_readings, probe_readings, PressureProbe, WaveGauge};
 use crate::run::{Observer, StopReason};
@@ -27,6 +30,13 @@ pub enum SeriesKind {
     Pressure(Vec<PressureProbe>),
     /// Wave gauges.
     Gauges(Vec<WaveGauge>),
+    /// Force probes, in a case of `dimension` dimensions.
+    Forces {
+        /// The probes.
+        probes: Vec<ForceProbe>,
+        /// The case's dimension (the components per probe).
+        dimension: usize,
+    },
     /// The run's diagnostics, measured against the first tank.
     Diagnostics(Option<Tank>),
 }
@@ -41,17 +51,24 @@ impl SeriesKind {
         if !case.gauges.is_empty() {
             kinds.push(SeriesKind::Gauges(case.gauges.clone()));
         }
+        if !case.forces.is_empty() {
+            kinds.push(SeriesKind::Forces {
+                probes: case.forces.clone(),
+                dimension: case.dimension(),
+            });
+        }
         if case.diagnostics {
             kinds.push(SeriesKind::Diagnostics(case.tanks.first().cloned()));
         }
         kinds
     }
 
-    /// The file's suffix: `pressure`, `gauges`, `diagnostics`.
+    /// The file's suffix: `pressure`, `gauges`, `forces`, `diagnostics`.
     pub fn suffix(&self) -> &'static str {
         match self {
             SeriesKind::Pressure(_) => "pressure",
             SeriesKind::Gauges(_) => "gauges",
+            SeriesKind::Forces { .. } => "forces",
             SeriesKind::Diagnostics(_) => "diagnostics",
         }
     }
@@ -78,6 +95,33 @@ impl SeriesKind {
                     ));
                 }
                 gauges.iter().map(|g| format!("{}_m", g.name)).collect()
+            }
+            SeriesKind::Forces { probes, dimension } => {
+                let (unit, per) = match dimension {
+                    2 => ("N_per_m", "N per metre of depth"),
+                    _ => ("N", "N"),
+                };
+                h.push_str(&format!(
+                    "# force probes [{per}]: the force of the pressure on a solid, F = -A Σ p n over its wetted face elements (A = l0^(D-1), n the normal into the fluid, p the pressure probe at the element's centre; an element with no particle in range adds nothing)\n"
+                ));
+                for p in probes {
+                    h.push_str(&format!(
+                        "# {} on {}: {} face elements, {} m{} wetted\n",
+                        p.name,
+                        p.solid,
+                        p.elements.len(),
+                        p.wetted_area(),
+                        if *dimension == 2 { "" } else { "²" }
+                    ));
+                }
+                probes
+                    .iter()
+                    .flat_map(|p| {
+                        ["x", "y", "z"][..*dimension]
+                            .iter()
+                            .map(move |axis| format!("{}_F{axis}_{unit}", p.name))
+                    })
+                    .collect()
             }
             SeriesKind::Diagnostics(_) => {
                 h.push_str("# diagnostics: front and column height [m] from the first tank's lower-x wall face and floor; energies [J] (per metre of depth in 2D); density error |n* - n0|/n0 over inner fluid; floor pressure noise [Pa]: the particle-to-particle noise of the two fluid rows above the floor (each particle's pressure less the linear fit of its bottom-row neighbours' within 2.1 l0, root mean square); CG of the step (0 at the start); step wall time [s]\n");
@@ -233,6 +277,7 @@ impl SeriesOutput {
         match &self.kind {
             SeriesKind::Pressure(probes) => probe_readings(s, probes, self.spacing),
             SeriesKind::Gauges(gauges) => gauge_readings(s, gauges, self.spacing),
+            SeriesKind::Forces { probes, .. } => force_readings(s, probes, self.spacing),
             SeriesKind::Diagnostics(tank) => {
                 let m = FlowMeasures::of(sim, tank.as_ref());
                 let r = report.copied().unwrap_or_default();

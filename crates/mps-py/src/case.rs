@@ -208,6 +208,25 @@ impl PyCase {
             .collect()
     }
 
+    /// The force probes, resolved: `[{"name": .., "solid": "geometry.tank[0] x_max" | ..,
+    /// "elements": .., "area": ..}, ...]` in the case's order (`elements`: the wetted face elements
+    /// it sums over; `area`: theirs together [m², m in 2D]).
+    #[getter]
+    fn forces<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .forces()
+            .iter()
+            .map(|f| {
+                let d = PyDict::new(py);
+                d.set_item("name", &f.name)?;
+                d.set_item("solid", &f.solid)?;
+                d.set_item("elements", f.elements.len())?;
+                d.set_item("area", f.wetted_area())?;
+                Ok(d)
+            })
+            .collect()
+    }
+
     /// Particle counts by kind: `{"fluid": .., "wall": .., "dummy": .., "total": ..}`.
     #[getter]
     fn particle_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

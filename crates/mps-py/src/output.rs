@@ -3,7 +3,9 @@
 
 use crate::case::PyCase;
 use crate::operators::vectors_of;
+use crate::simulation::named_vectors;
 use mps_core::case::Case;
+use mps_core::forces::force_readings;
 use mps_core::io::{read_series, read_vtu, ReadError};
 use mps_core::measures::FlowMeasures;
 use mps_core::probes::{gauge_readings, pressures_at};
@@ -114,6 +116,26 @@ pub(crate) fn frame_gauges(
         FrameState::Two(s) => gauge_readings(&s, gauges, spacing),
         FrameState::Three(s) => gauge_readings(&s, gauges, spacing),
     })
+}
+
+/// What the force probes of `case` read in a frame of a run of it [N; N per metre of depth in
+/// 2D], by name, each a float64 (D,) array (`mps_core::forces::force_readings`): the frame's
+/// positions float64 (N, D), kind codes int8 and pressure float64 (N,).
+#[pyfunction]
+pub(crate) fn frame_forces<'py>(
+    py: Python<'py>,
+    case: &PyCase,
+    positions: PyReadonlyArray2<'_, f64>,
+    kind: PyReadonlyArray1<'_, i8>,
+    pressure: PyReadonlyArray1<'_, f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let case = &case.inner;
+    let (forces, spacing) = (case.forces(), case.spacing());
+    let values = match frame_state(case, &positions, &kind, Some(&pressure))? {
+        FrameState::Two(s) => force_readings(&s, forces, spacing),
+        FrameState::Three(s) => force_readings(&s, forces, spacing),
+    };
+    named_vectors(py, forces, case.dimension(), values)
 }
 
 /// A frame's particles as the core's state, in the case's dimension.

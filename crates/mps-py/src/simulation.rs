@@ -7,6 +7,7 @@ use crate::output::measures_dict;
 use crate::progress::Progress;
 use mps_core::case::Case;
 use mps_core::checkpoint::{Checkpoint, OutputState};
+use mps_core::forces::{force_readings, ForceProbe};
 use mps_core::io::{CaseOutput, RunRecord};
 use mps_core::measures::FlowMeasures;
 use mps_core::probes::{gauge_readings, pressures_at, probe_readings};
@@ -401,6 +402,17 @@ impl PySimulation {
         named(py, names, values)
     }
 
+    /// What the case's force probes read now [N; N per metre of depth in 2D], by name in the
+    /// case's order, each a float64 (D,) array: the values a row of `<case>_forces.csv` holds at
+    /// this state (`mps_core::forces`).
+    fn forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (case, spacing) = (&self.case, self.case.spacing());
+        let values = self.pool.install(|| {
+            with_simulation!(&self.inner, s => force_readings(s.particles(), case.forces(), spacing))
+        });
+        named_vectors(py, case.forces(), case.dimension(), values)
+    }
+
     /// What a pressure probe at each of `points` ((M, D), an array or nested lists) reads now
     /// [Pa], float64 (M,): the kernel-weighted mean of the fluid and wall pressures within 2.1 l0
     /// of the point, NaN where none is (`mps_core::probes::probe_pressure`).
@@ -475,6 +487,20 @@ fn named<'py, 'a>(
     let d = PyDict::new(py);
     for (name, value) in names.zip(values) {
         d.set_item(name, value)?;
+    }
+    Ok(d)
+}
+
+/// `{name: float64 (D,) array}` of force probes and their readings, `D` values per probe.
+pub(crate) fn named_vectors<'py>(
+    py: Python<'py>,
+    forces: &[ForceProbe],
+    dimension: usize,
+    values: Vec<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (force, value) in forces.iter().zip(values.chunks(dimension)) {
+        d.set_item(&force.name, PyArray1::from_slice(py, value))?;
     }
     Ok(d)
 }

@@ -62,6 +62,9 @@ pub struct ProbesFile {
     /// Wave gauges.
     #[serde(default)]
     pub gauge: Vec<GaugeFile>,
+    /// Force probes.
+    #[serde(default)]
+    pub force: Vec<ForceProbeFile>,
     /// Whether to write the diagnostics series (default false).
     pub diagnostics: Option<bool>,
 }
@@ -81,6 +84,21 @@ pub struct GaugeFile {
     /// What it reads (default the surface).
     #[serde(default)]
     pub reading: crate::probes::GaugeReading,
+}
+
+/// `[[probes.force]]`: the pressure force on a tank's wall (`wall`, `tank`) or on an obstacle
+/// (`obstacle`).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceProbeFile {
+    /// Column names start with it.
+    pub name: String,
+    /// `"floor"`, `"lid"`, `"x_min"`, `"x_max"` (3D also `"z_min"`, `"z_max"`): that wall's face.
+    pub wall: Option<String>,
+    /// Which tank (default 0), with `wall`.
+    pub tank: Option<usize>,
+    /// Which obstacle (its index in `geometry.obstacle`): all its wetted faces.
+    pub obstacle: Option<usize>,
 }
 
 /// `[[probes.pressure]]`: at a `point`, or on a tank's wall face (`wall`, `height`, `across`).

@@ -69,6 +69,8 @@ pub struct Case {
     pub(crate) probes: Vec<crate::probes::PressureProbe>,
     /// Wave gauges.
     pub(crate) gauges: Vec<crate::probes::WaveGauge>,
+    /// Force probes.
+    pub(crate) forces: Vec<crate::forces::ForceProbe>,
     /// Whether the diagnostics series is written.
     pub(crate) diagnostics: bool,
     /// Steps between rows of the probe, gauge and diagnostics series.
@@ -255,6 +257,11 @@ impl Case {
     /// Wave gauges.
     pub fn gauges(&self) -> &[crate::probes::WaveGauge] {
         &self.gauges
+    }
+
+    /// Force probes.
+    pub fn forces(&self) -> &[crate::forces::ForceProbe] {
+        &self.forces
     }
 
     /// Whether the diagnostics series is written.

@@ -15,6 +15,7 @@ use crate::time::TimeStepping;
 use crate::weight::WeightSpec;
 use std::path::Path;
 
+mod forces;
 mod probes;
 
 /// A box as the case file writes it, for messages.
@@ -709,6 +710,7 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
         guard: guard(file.guard)?,
         probes: probes::probes(&file.probes, dimension, spacing, &tanks, &reach)?,
         gauges: probes::gauges(&file.probes, dimension, spacing, &tanks)?,
+        forces: forces::forces(&file.probes, dimension, spacing, &solids)?,
         diagnostics: file.probes.diagnostics.unwrap_or(false),
         probe_interval: match file.probes.interval {
             Some(0) => {

@@ -11,7 +11,7 @@ from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union, 
 import numpy as np
 import numpy.typing as npt
 
-from ._mps import Case, frame_gauges, frame_measures, frame_pressure_at, read_frame, read_pvd
+from ._mps import Case, frame_forces, frame_gauges, frame_measures, frame_pressure_at, read_frame, read_pvd
 
 __all__ = ["Frame", "Output", "read_output", "read_series_csv"]
 
@@ -86,6 +86,12 @@ class Frame:
         does (the frame needs the kind field)."""
         values = frame_gauges(case, self.positions, self.arrays["kind"])
         return {g["name"]: v for g, v in zip(case.gauges, values)}
+
+    def forces(self, case: Case) -> Dict[str, npt.NDArray[np.float64]]:
+        """What the force probes of `case` read in this frame [N; N per metre of depth in 2D], by
+        name, each float64 (D,), as `Simulation.forces()` does (the frame needs the kind and
+        pressure fields)."""
+        return dict(frame_forces(case, self.positions, self.arrays["kind"], self.arrays["pressure"]))
 
     def __repr__(self) -> str:
         return f"Frame(time={self.time}, path={str(self.path)!r}, arrays={sorted(self.arrays)})"

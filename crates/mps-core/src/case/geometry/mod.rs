@@ -9,7 +9,10 @@
 //! fluid boxes are filled. Points are generated with axis 0 outermost, as the book's loops, so
 //! particle indices follow the book's order.
 
+mod faces;
 mod placement;
+
+pub use faces::Side;
 
 pub use placement::{fluid_over_walls, outside_tanks, FluidOverWall, OutsideTanks};
 

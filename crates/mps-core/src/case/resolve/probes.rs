@@ -107,7 +107,7 @@ fn inside_tank(
     ))
 }
 
-fn column_name(key: String, name: &str) -> Result<(), CaseError> {
+pub(super) fn column_name(key: String, name: &str) -> Result<(), CaseError> {
     if name.is_empty() || name.contains([',', '\n', '"']) {
         return Err(CaseError::invalid(
             key,
@@ -119,7 +119,11 @@ fn column_name(key: String, name: &str) -> Result<(), CaseError> {
 }
 
 /// The tank a probe or gauge names (`key`; default the first), with its index.
-fn tank_at(tanks: &[Tank], index: Option<usize>, key: String) -> Result<(&Tank, usize), CaseError> {
+pub(super) fn tank_at(
+    tanks: &[Tank],
+    index: Option<usize>,
+    key: String,
+) -> Result<(&Tank, usize), CaseError> {
     let index = index.unwrap_or(0);
     tanks
         .get(index)
