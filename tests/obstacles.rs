@@ -1,5 +1,6 @@
 //! Obstacles (`[[geometry.obstacle]]`): their particles, their refusal under fluid, and the wall
-//! reflection that keeps fluid out of them in a dam break.
+//! reflection that keeps fluid out of them in a dam break, and the force probe on one held in
+//! still water.
 
 mod common;
 
@@ -67,4 +68,55 @@ fn check_counts_obstacles_in_2d_and_3d() {
     let case = common::root().join("cases/spheric_test2_3d.toml");
     let text = mps_cli::check(&case, &[]).unwrap();
     assert!(text.contains("obstacle 0:"), "{text}");
+}
+
+/// A block held in still water (`cases/hydrostatic_2d.toml`, water 0.2 m deep around a block of
+/// 0.08 × 0.06 m between its faces, its top 0.075 m under the surface): the force probe on it reads
+/// its buoyancy ρ g V upwards and nothing sideways, and the floor still carries ρ g H per metre of
+/// its width, the water's weight and the block's buoyancy together, once the water has settled
+/// (means over t ∈ [2, 2.5] s, within 3 %).
+#[test]
+fn a_block_held_in_still_water_reads_its_buoyancy() {
+    let text = std::fs::read_to_string(common::root().join("cases/hydrostatic_2d.toml")).unwrap();
+    let geometry = "\n[[geometry.obstacle]]\nmin = [0.06, 0.06]\nmax = [0.14, 0.12]\n\
+        [[geometry.fluid]]\nmin = [0.0, 0.06]\nmax = [0.06, 0.12]\n\
+        [[geometry.fluid]]\nmin = [0.14, 0.06]\nmax = [0.2, 0.12]\n\
+        [[geometry.fluid]]\nmin = [0.0, 0.12]\nmax = [0.2, 0.2]\n\
+        [[probes.force]]\nname = \"block\"\nobstacle = 0\n\
+        [[probes.force]]\nname = \"floor\"\nwall = \"floor\"\n";
+    let text = text.replace("max = [0.2, 0.2]\n", "max = [0.2, 0.06]\n") + geometry;
+    let case = Case::from_toml(&text, "block", std::path::Path::new("."))
+        .unwrap()
+        .replace(&[("time.end", 2.5.into())])
+        .unwrap();
+    assert_eq!(case.forces()[0].elements.len(), 2 * 6 + 2 * 8);
+    let mut sim = Simulation::<2>::from_case(&case);
+    let (mut sum, mut rows) = ([0.0; 4], 0);
+    while !sim.finished() {
+        sim.step().unwrap_or_else(|e| panic!("{e}"));
+        if sim.time() >= 2.0 && sim.step_count() % 10 == 0 {
+            let f = mps_core::forces::force_readings(sim.particles(), case.forces(), 0.01);
+            for (s, v) in sum.iter_mut().zip(f) {
+                *s += v;
+            }
+            rows += 1;
+        }
+    }
+    let [block_x, block_y, floor_x, floor_y] = sum.map(|s| s / f64::from(rows));
+    let rho_g = case.density() * 9.8;
+    let buoyancy = rho_g * 0.08 * 0.06;
+    let floor = rho_g * 0.2 * 0.2;
+    println!(
+        "block: ({block_x:.3}, {block_y:.3}) N/m against (0, {buoyancy:.3}) ({:+.2} %); floor \
+         {floor_y:.2} N/m against {:.2} ({:+.2} %)",
+        100.0 * (block_y / buoyancy - 1.0),
+        -floor,
+        100.0 * (-floor_y / floor - 1.0)
+    );
+    assert!((block_y - buoyancy).abs() < 0.03 * buoyancy, "{block_y}");
+    assert!(block_x.abs() < 0.03 * buoyancy, "{block_x}");
+    assert!(
+        (floor_y + floor).abs() < 0.03 * floor && floor_x == 0.0,
+        "{floor_y}"
+    );
 }

@@ -133,6 +133,8 @@ def test_probes_and_gauges_read_what_their_series_rows_hold(tmp_path):
             "time.end": 0.03,
             "probes.gauge[0]": {"name": "g1", "x": 0.2},
             "probes.gauge[1]": {"name": "g2", "x": 1.3, "reading": "wetted_length"},
+            "probes.force[0]": {"name": "left", "wall": "x_min"},
+            "probes.force[1]": {"name": "floor", "wall": "floor"},
         }
     )
     sim = mps.Simulation(case, threads=2)
@@ -160,6 +162,16 @@ def test_probes_and_gauges_read_what_their_series_rows_hold(tmp_path):
     assert frame.time == sim.time and frame.probes(case) == probes and frame.gauges(case) == read
     assert case.gauges[1] == {"name": "g2", "x": 1.3, "z": None, "floor": 0.0, "reading": "wetted_length"}
     assert list(frame.pressure_at(points, case)[:4]) == list(probes.values())
+    # Force probes: the column pushes the left wall outwards and the floor down, the values of the
+    # series' last row, from the simulation and from the frame.
+    forces = mps.read_series_csv(tmp_path / "lobovsky_2d_forces.csv")
+    read = sim.forces()
+    assert list(read) == ["left", "floor"] and all(v.shape == (2,) for v in read.values())
+    assert read["left"][0] < 0.0 and read["left"][1] == 0.0 and read["floor"][1] < 0.0
+    for name, value in read.items():
+        assert list(value) == [forces[f"{name}_F{axis}_N_per_m"][-1] for axis in "xy"], name
+    assert {name: list(v) for name, v in frame.forces(case).items()} == {name: list(v) for name, v in read.items()}
+    assert case.forces[0] == {"name": "left", "solid": "geometry.tank[0] x_min", "elements": 100, "area": 1.0}
 
 
 def test_a_loaded_checkpoint_steps_on_bitwise_and_a_run_restarts_from_its_folder(tmp_path):
