@@ -65,9 +65,22 @@ fn check_counts_obstacles_in_2d_and_3d() {
         text.contains("obstacle 0: [0.6, 0] to [0.68, 0.08] m, 48 wall, 16 dummy wall"),
         "{text}"
     );
+    // Its force probes: the block's two sides and top (its base is on the floor), the far wall
+    // up to its top.
+    for line in [
+        "force block on geometry.obstacle[0] [N per metre of depth]: 24 face elements, 0.24 m wetted",
+        "force far_wall on geometry.tank[0] x_max [N per metre of depth]: 60 face elements, 0.6 m wetted",
+    ] {
+        assert!(text.contains(line), "{line} in {text}");
+    }
     let case = common::root().join("cases/spheric_test2_3d.toml");
     let text = mps_cli::check(&case, &[]).unwrap();
     assert!(text.contains("obstacle 0:"), "{text}");
+    // The box's four sides and top, 0.16 × 0.16 × 0.4 m between its faces, in l0² = 0.0016 m².
+    assert!(
+        text.contains("force box on geometry.obstacle[0] [N]: 152 face elements, 0.2432 m² wetted"),
+        "{text}"
+    );
 }
 
 /// A block held in still water (`cases/hydrostatic_2d.toml`, water 0.2 m deep around a block of

@@ -388,7 +388,7 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
     if let Some(courant) = sim.time_step().courant_number(speed, p.spacing) {
         let _ = writeln!(
             t,
-            "  Courant number u Δt/l0 = {} at the free-fall speed sqrt(2 g H₀) = {speed:.3} m/s",
+            "  Courant number u Δt/l0 = {} at the free-fall speed sqrt(2 g H₀ + U₀²) = {speed:.3} m/s",
             three_decimals(courant)
         );
     }

@@ -19,6 +19,7 @@ pub mod case;
 pub mod checkpoint;
 pub mod collision;
 pub mod domain;
+pub mod elliptical_drop;
 pub mod error;
 pub mod forces;
 pub mod free_surface;

@@ -269,7 +269,7 @@ impl<const D: usize> Simulation<D> {
         self.time_step
     }
 
-    /// The free-fall speed `sqrt(2 g H₀)` \[m/s\] of the case's initial fluid
+    /// The free-fall speed `sqrt(2 g H₀ + U₀²)` \[m/s\] of the case's initial fluid
     /// ([`crate::run::free_fall_speed`]); a resumed run keeps its case's, whatever the fluid's
     /// height now.
     pub fn free_fall_speed(&self) -> f64 {

@@ -124,7 +124,7 @@ pub struct PressureProbeFile {
 #[derive(Clone, Copy, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GuardFile {
-    /// Fluid speed limit [m/s] (default `3·sqrt(2 g H₀)`).
+    /// Fluid speed limit [m/s] (default `3·sqrt(2 g H₀ + U₀²)`).
     pub max_speed: Option<f64>,
     /// Largest fraction of the fluid that may turn to ghosts (default 0.1).
     pub max_ghost_fraction: Option<f64>,
@@ -325,10 +325,27 @@ pub struct GeometryFile {
     pub tank: Vec<TankFile>,
     /// Fluid blocks.
     #[serde(default)]
-    pub fluid: Vec<BoxFile>,
+    pub fluid: Vec<FluidFile>,
     /// Obstacles: solid boxes of wall and dummy particles.
     #[serde(default)]
     pub obstacle: Vec<ObstacleFile>,
+}
+
+/// `[[geometry.fluid]]`: the lattice points of a box `(min, max]` or of the ellipse inscribed in
+/// it, and the velocity they start with.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidFile {
+    /// Lower corner \[m\].
+    pub min: Vec<f64>,
+    /// Upper corner \[m\].
+    pub max: Vec<f64>,
+    /// `"box"` (default) or `"ellipsoid"`.
+    pub shape: Option<crate::case::geometry::FluidShape>,
+    /// The velocity at the block's centre \[m/s\] (default 0).
+    pub velocity: Option<Vec<f64>>,
+    /// The velocity's gradient by rows, `∂u_i/∂x_j` \[1/s\] (default 0): `u = velocity + G (x − c)`.
+    pub velocity_gradient: Option<Vec<Vec<f64>>>,
 }
 
 /// `[[geometry.obstacle]]`: a solid box `(min, max]` and its wall layers.

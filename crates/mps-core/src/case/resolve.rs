@@ -1,7 +1,7 @@
 //! Validation of a [`CaseFile`] into a [`Case`], with the presets' defaults.
 
 use super::file::*;
-use super::geometry::{self, FluidBlock, FluidOverWall, Obstacle, Solids, Tank};
+use super::geometry::{self, FluidBlock, FluidOverWall, LinearVelocity, Obstacle, Solids, Tank};
 use super::scheme_options::SchemeOptions;
 use super::tables;
 use super::Case;
@@ -399,6 +399,41 @@ fn memory_available() -> Option<f64> {
     Some(kib * 1024.0)
 }
 
+/// The linear velocity field of the fluid block `key` from its `velocity` and
+/// `velocity_gradient` (`None` when neither is given: at rest).
+fn initial_velocity(
+    key: &str,
+    velocity: Option<Vec<f64>>,
+    gradient: Option<Vec<Vec<f64>>>,
+    dimension: usize,
+) -> Result<Option<LinearVelocity>, CaseError> {
+    if velocity.is_none() && gradient.is_none() {
+        return Ok(None);
+    }
+    let centre = match velocity {
+        Some(v) => vector(&format!("{key}.velocity"), v, dimension)?,
+        None => vec![0.0; dimension],
+    };
+    let gradient = match gradient {
+        Some(rows) => {
+            let name = format!("{key}.velocity_gradient");
+            if rows.len() != dimension {
+                return Err(CaseError::invalid(
+                    &name,
+                    &rows,
+                    format!("must have {dimension} rows of {dimension} values (∂u_i/∂x_j by rows)"),
+                ));
+            }
+            rows.into_iter()
+                .enumerate()
+                .map(|(i, row)| vector(&format!("{name}[{i}]"), row, dimension))
+                .collect::<Result<_, _>>()?
+        }
+        None => vec![vec![0.0; dimension]; dimension],
+    };
+    Ok(Some(LinearVelocity { centre, gradient }))
+}
+
 /// Refuses, before anything is allocated, a fluid block without a lattice point and a geometry
 /// whose particle count passes the `u32` index range or whose memory estimate passes the memory
 /// limit (`limits.memory_gib` \[GiB\], else the memory available).
@@ -413,12 +448,17 @@ fn check_size(
         let points: f64 = (0..dimension)
             .map(|d| lattice_count(b.min[d], b.max[d], spacing))
             .product();
-        if points == 0.0 {
+        let empty = points == 0.0
+            || match dimension {
+                2 => b.lattice_points::<2>(spacing).next().is_none(),
+                _ => b.lattice_points::<3>(spacing).next().is_none(),
+            };
+        if empty {
             return Err(CaseError::Invalid {
                 key: format!("geometry.fluid[{k}]"),
                 value: box_text(&b.min, &b.max),
                 reason: format!(
-                    "holds no lattice point at spacing = {spacing} (fluid fills the points k·l0 in (min, max])"
+                    "holds no lattice point at spacing = {spacing} (fluid fills the points k·l0 in (min, max], of the ellipse inscribed in it for shape = \"ellipsoid\")"
                 ),
             });
         }
@@ -570,8 +610,14 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
     }
     let mut fluid = Vec::new();
     for (k, b) in file.geometry.fluid.into_iter().enumerate() {
-        let (min, max) = corners(&format!("geometry.fluid[{k}]"), b.min, b.max, dimension)?;
-        fluid.push(FluidBlock { min, max });
+        let key = format!("geometry.fluid[{k}]");
+        let (min, max) = corners(&key, b.min, b.max, dimension)?;
+        fluid.push(FluidBlock {
+            min,
+            max,
+            shape: b.shape.unwrap_or_default(),
+            velocity: initial_velocity(&key, b.velocity, b.velocity_gradient, dimension)?,
+        });
     }
     if fluid.is_empty() {
         return Err(CaseError::Invalid {

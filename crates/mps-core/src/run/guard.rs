@@ -2,9 +2,10 @@
 //! it finish with garbage.
 //!
 //! Checked after every step, over fluid particles:
-//! - speed above `max_speed` (default `3·sqrt(2 g H₀)`, three times the free-fall speed from the
-//!   initial fluid height `H₀`, measured along gravity from the lowest to the highest fluid
-//!   particle plus one spacing; no limit without gravity unless given);
+//! - speed above `max_speed` (default `3·sqrt(2 g H₀ + U₀²)`, three times the free-fall speed
+//!   from the initial fluid height `H₀`, measured along gravity from the lowest to the highest
+//!   fluid particle plus one spacing, at the largest starting speed `U₀`; no limit for water at
+//!   rest without gravity unless given);
 //! - more than `max_ghost_fraction` of the fluid turned to ghosts (default 0.1);
 //! - `n*/n⁰` above `max_density_ratio` on a non-surface fluid particle (default 2).
 
@@ -13,7 +14,7 @@ use crate::particles::{ParticleKind, Particles, Vector};
 /// The guard's case keys (`[guard]`), as resolved: `None` for a derived default.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GuardOptions {
-    /// Fluid speed limit [m/s]; `None`: `3·sqrt(2 g H₀)`.
+    /// Fluid speed limit [m/s]; `None`: `3·sqrt(2 g H₀ + U₀²)` ([`free_fall_speed`]).
     pub max_speed: Option<f64>,
     /// Largest fraction of the initial fluid that may have become ghosts.
     pub max_ghost_fraction: f64,
@@ -67,15 +68,20 @@ impl std::fmt::Display for GuardTrip {
     }
 }
 
-/// `sqrt(2 g H₀)`, the speed of a fall from the fluid's initial height `H₀` (its extent along
-/// gravity plus one spacing): the scale of the flow's speeds in a dam break (0 without fluid or
-/// gravity).
+/// `sqrt(2 g H₀ + U₀²)`, the speed of a fall from the fluid's initial height `H₀` (its extent
+/// along gravity plus one spacing) starting at `U₀`, the largest speed of a fluid particle at the
+/// start (0 for water at rest): the scale of the flow's speeds (a dam break's `sqrt(2 g H₀)`; 0
+/// without fluid, or at rest without gravity).
 pub fn free_fall_speed<const D: usize>(
     particles: &Particles<D>,
     gravity: &Vector<D>,
     spacing: f64,
 ) -> f64 {
-    (2.0 * gravity.norm() * initial_fluid_height(particles, gravity, spacing)).sqrt()
+    let start = (0..particles.len())
+        .filter(|&i| particles.kind[i] == ParticleKind::Fluid)
+        .map(|i| particles.velocity[i].norm_squared())
+        .fold(0.0, f64::max);
+    (2.0 * gravity.norm() * initial_fluid_height(particles, gravity, spacing) + start).sqrt()
 }
 
 /// `H₀`: the fluid's extent along gravity plus one spacing (0 without fluid or gravity).

@@ -10,9 +10,11 @@
 //! particle indices follow the book's order.
 
 mod faces;
+mod fluid;
 mod placement;
 
 pub use faces::Side;
+pub use fluid::{FluidBlock, FluidShape, LinearVelocity};
 
 pub use placement::{fluid_over_walls, outside_tanks, FluidOverWall, OutsideTanks};
 
@@ -31,15 +33,6 @@ pub struct Tank {
     pub dummy_layers: u32,
     /// Whether the top is closed.
     pub closed_top: bool,
-}
-
-/// A block of fluid `(min, max]` \[m\].
-#[derive(Clone, Debug, PartialEq)]
-pub struct FluidBlock {
-    /// Lower corner \[m\].
-    pub min: Vec<f64>,
-    /// Upper corner \[m\].
-    pub max: Vec<f64>,
 }
 
 /// A solid box inside a tank: the lattice points in `(min, max]`, as a fluid block would take
@@ -188,12 +181,6 @@ impl Tank {
     }
 }
 
-impl FluidBlock {
-    fn region<const D: usize>(&self) -> Region<D> {
-        Region::of(&self.min, &self.max)
-    }
-}
-
 /// The kind the tanks give the lattice point `x` (`None`: empty).
 fn tank_kind<const D: usize>(x: &Vector<D>, spacing: f64, tanks: &[Tank]) -> Option<ParticleKind> {
     let eps = 0.01 * spacing;
@@ -241,7 +228,7 @@ fn classify<const D: usize>(
     fluid: &[FluidBlock],
 ) -> Option<ParticleKind> {
     let eps = 0.01 * spacing;
-    if fluid.iter().any(|b| b.region::<D>().contains(x, eps)) {
+    if fluid.iter().any(|b| b.contains(x, eps)) {
         Some(ParticleKind::Fluid)
     } else {
         solid_kind(x, spacing, solids)
@@ -305,7 +292,8 @@ fn lattice_points<const D: usize>(
     })
 }
 
-/// Generates the particles of the solids and `fluid` (corners must have `D` components).
+/// Generates the particles of the solids and `fluid` (corners must have `D` components), each
+/// fluid particle with the starting velocity of the first block that holds it.
 pub fn generate<const D: usize>(
     spacing: f64,
     solids: &Solids,
@@ -332,14 +320,22 @@ pub fn generate<const D: usize>(
     for b in fluid {
         extend(&b.min, &b.max, 0.0);
     }
-    let (mut position, mut kind) = (Vec::new(), Vec::new());
+    let (mut position, mut kind, mut velocity) = (Vec::new(), Vec::new(), Vec::new());
+    let eps = 0.01 * spacing;
     for x in lattice_points(lo, hi, spacing) {
         if let Some(k) = classify(&x, spacing, solids, fluid) {
+            let block = fluid.iter().find(|b| b.contains(&x, eps));
+            velocity.push(match (k, block) {
+                (ParticleKind::Fluid, Some(b)) => b.velocity_at(&x),
+                _ => Vector::<D>::zeros(),
+            });
             position.push(x);
             kind.push(k);
         }
     }
-    Particles::new(position, kind)
+    let mut particles = Particles::new(position, kind);
+    particles.velocity = velocity;
+    particles
 }
 
 #[cfg(test)]
@@ -374,10 +370,7 @@ mod tests {
 
     #[test]
     fn thesis_geometry_has_1250_456_456_particles() {
-        let fluid = [FluidBlock {
-            min: vec![0.0, 0.0],
-            max: vec![0.25, 0.5],
-        }];
+        let fluid = [FluidBlock::cuboid(vec![0.0, 0.0], vec![0.25, 0.5])];
         assert_eq!(
             counts(&generate::<2>(0.01, &only(&[book_tank(0.6)]), &fluid)),
             [1250, 456, 456]
@@ -386,10 +379,7 @@ mod tests {
 
     #[test]
     fn book_geometry_has_200_192_192_particles() {
-        let fluid = [FluidBlock {
-            min: vec![0.0, 0.0],
-            max: vec![0.25, 0.5],
-        }];
+        let fluid = [FluidBlock::cuboid(vec![0.0, 0.0], vec![0.25, 0.5])];
         let p = generate::<2>(0.025, &only(&[book_tank(0.6)]), &fluid);
         assert_eq!(counts(&p), [200, 192, 192]);
         // The book's first particle is the dummy at (−3 l0, −3 l0).
@@ -407,10 +397,7 @@ mod tests {
             max: vec![0.56, 0.05],
             wall_layers: 2,
         };
-        let fluid = [FluidBlock {
-            min: vec![0.0, 0.0],
-            max: vec![0.25, 0.5],
-        }];
+        let fluid = [FluidBlock::cuboid(vec![0.0, 0.0], vec![0.25, 0.5])];
         let with = Solids {
             tanks: &tank,
             obstacles: std::slice::from_ref(&obstacle),
@@ -432,10 +419,10 @@ mod tests {
             max: vec![0.56, 0.05, 0.04],
             wall_layers: 2,
         };
-        let fluid3 = [FluidBlock {
-            min: vec![0.0, 0.0, 0.0],
-            max: vec![0.25, 0.5, 0.1],
-        }];
+        let fluid3 = [FluidBlock::cuboid(
+            vec![0.0, 0.0, 0.0],
+            vec![0.25, 0.5, 0.1],
+        )];
         let bare = counts(&generate::<3>(l0, &only(&tank3), &fluid3));
         let with3 = Solids {
             tanks: &tank3,
@@ -446,10 +433,7 @@ mod tests {
             [bare[0], bare[1] + 120, bare[2]]
         );
         // Fluid over the obstacle is found and named.
-        let over = [FluidBlock {
-            min: vec![0.45, 0.0],
-            max: vec![0.52, 0.1],
-        }];
+        let over = [FluidBlock::cuboid(vec![0.45, 0.0], vec![0.52, 0.1])];
         let found = fluid_over_walls::<2>(l0, &with, &over).unwrap();
         assert_eq!(found.solid, "geometry.obstacle[0]");
         assert!((found.point[0] - 0.51).abs() < 1e-12 && (found.point[1] - 0.01).abs() < 1e-12);

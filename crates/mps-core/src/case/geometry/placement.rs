@@ -2,6 +2,7 @@
 //! the case) and fluid or an obstacle outside every tank (warned about).
 
 use super::{points_in, tank_kind, FluidBlock, Solids};
+use crate::particles::Vector;
 
 /// A fluid block that takes lattice points of a tank's wall or dummy layers or of an obstacle.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,7 +25,7 @@ pub fn fluid_over_walls<const D: usize>(
     fluid: &[FluidBlock],
 ) -> Option<FluidOverWall> {
     fluid.iter().enumerate().find_map(|(block, b)| {
-        points_in::<D>(&b.min, &b.max, spacing).find_map(|x| {
+        b.lattice_points::<D>(spacing).find_map(|x| {
             let obstacle = solids
                 .obstacles
                 .iter()
@@ -70,13 +71,13 @@ pub fn outside_tanks<const D: usize>(
     if solids.tanks.is_empty() {
         return Vec::new();
     }
-    let count = |key: String, min: &[f64], max: &[f64]| {
+    let count = |key: String, points: &mut dyn Iterator<Item = Vector<D>>| {
         let mut counted = OutsideTanks {
             key,
             outside: 0,
             points: 0,
         };
-        for x in points_in::<D>(min, max, spacing) {
+        for x in points {
             counted.points += 1;
             if !solids.tanks.iter().any(|t| t.holds(&x, spacing)) {
                 counted.outside += 1;
@@ -85,11 +86,17 @@ pub fn outside_tanks<const D: usize>(
         counted
     };
     let blocks = fluid.iter().enumerate().map(|(k, b)| {
-        let counted = count(format!("geometry.fluid[{k}]"), &b.min, &b.max);
+        let counted = count(
+            format!("geometry.fluid[{k}]"),
+            &mut b.lattice_points::<D>(spacing),
+        );
         Some(counted).filter(|c| c.outside > 0)
     });
     let obstacles = solids.obstacles.iter().enumerate().map(|(k, o)| {
-        let counted = count(format!("geometry.obstacle[{k}]"), &o.min, &o.max);
+        let counted = count(
+            format!("geometry.obstacle[{k}]"),
+            &mut points_in::<D>(&o.min, &o.max, spacing),
+        );
         Some(counted).filter(|c| c.outside == c.points)
     });
     blocks.chain(obstacles).flatten().collect()
@@ -104,10 +111,7 @@ mod tests {
     #[test]
     fn fluid_over_walls_finds_blocks_that_take_wall_points() {
         let l0 = 0.025;
-        let block = |min: [f64; 2], max: [f64; 2]| FluidBlock {
-            min: min.to_vec(),
-            max: max.to_vec(),
-        };
+        let block = |min: [f64; 2], max: [f64; 2]| FluidBlock::cuboid(min.to_vec(), max.to_vec());
         let tank = [book_tank(0.6)];
         let inside = block([0.0, 0.0], [0.25, 0.5]);
         // A drop above the open top and a column filling the inner box up to the side walls.
@@ -126,10 +130,7 @@ mod tests {
     #[test]
     fn fluid_and_obstacles_outside_every_tank_are_found_in_2d_and_3d() {
         let l0 = 0.1;
-        let block = |min: &[f64], max: &[f64]| FluidBlock {
-            min: min.to_vec(),
-            max: max.to_vec(),
-        };
+        let block = |min: &[f64], max: &[f64]| FluidBlock::cuboid(min.to_vec(), max.to_vec());
         let obstacle = |min: &[f64], max: &[f64]| Obstacle {
             min: min.to_vec(),
             max: max.to_vec(),
