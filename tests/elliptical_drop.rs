@@ -88,6 +88,39 @@ fn run(set: Option<&str>, overrides: &[(&str, toml::Value)]) -> DropFigures {
     figures
 }
 
+/// The shipped case: an ellipse's lattice points, each starting in the strain about the centre,
+/// symmetric about both axes; `mps check` lists the block, and the free-fall speed of the guard and
+/// the Courant warning is the edge's speed.
+#[test]
+fn the_drop_starts_as_a_circle_in_its_strain() {
+    let case = common::shipped_case("elliptical_drop_2d.toml");
+    let sim = Simulation::<2>::from_case(&case);
+    let s = sim.particles();
+    assert_eq!(s.count(ParticleKind::Fluid), 1313);
+    let mut edge: f64 = 0.0;
+    for i in 0..s.len() {
+        let x = s.position[i];
+        assert!(x.norm() <= 0.1025 + 1e-12, "{x:?}");
+        assert_eq!(
+            s.velocity[i],
+            mps_core::Vector::<2>::new(-10.0 * x[0], 10.0 * x[1])
+        );
+        edge = edge.max(x.norm());
+    }
+    let (mx, my) = second_moments(s);
+    assert!((mx - my).abs() < 1e-12 * mx, "{mx} {my}");
+    assert!(
+        (sim.free_fall_speed() - 10.0 * edge).abs() < 1e-12,
+        "{}",
+        sim.free_fall_speed()
+    );
+    let text = mps_cli::check(&common::root().join("cases/elliptical_drop_2d.toml"), &[]).unwrap();
+    assert!(
+        text.contains("fluid 0: ellipsoid in [-0.1025, -0.1025] to [0.1025, 0.1025] m, starting at u = [0, 0] m/s + [[-10, 0], [0, 10]] 1/s · (x − centre)"),
+        "{text}"
+    );
+}
+
 /// The default scheme keeps the drop's y semi-axis within 1 % and misses its x semi-axis by 15 %:
 /// the lattice, stretched along y and squeezed along x, reads a number density above `n⁰` at the
 /// volume the water should have, and the pressure equation makes room. Lind et al.'s shifting

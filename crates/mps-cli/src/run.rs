@@ -1,6 +1,7 @@
 //! Running and checking cases.
 
 use crate::progress::Progress;
+use mps_core::case::geometry::FluidShape;
 use mps_core::case::{short, Case};
 use mps_core::io::{CaseOutput, RunRecord};
 use mps_core::pressure::Solver;
@@ -329,6 +330,26 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
             shorts(&o.min),
             shorts(&o.max)
         );
+    }
+    for (k, b) in case.fluid().iter().enumerate() {
+        if b.shape == FluidShape::Box && b.velocity.is_none() {
+            continue;
+        }
+        let mut line = format!(
+            "  fluid {k}: {} in {} to {} m",
+            b.shape.name(),
+            shorts(&b.min),
+            shorts(&b.max)
+        );
+        if let Some(v) = &b.velocity {
+            let rows: Vec<String> = v.gradient.iter().map(|r| shorts(r)).collect();
+            line += &format!(
+                ", starting at u = {} m/s + [{}] 1/s · (x − centre)",
+                shorts(&v.centre),
+                rows.join(", ")
+            );
+        }
+        let _ = writeln!(t, "{line}");
     }
     let _ = writeln!(
         t,

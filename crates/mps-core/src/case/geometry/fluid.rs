@@ -105,7 +105,8 @@ mod tests {
     use super::*;
 
     /// A circle of radius 10 l0 inscribed in its box holds the lattice points within 10 l0 of
-    /// its centre, 317 of them; it starts in the strain `u = (−A x, A y)` about its centre.
+    /// its centre but the two its box's rule leaves out; it starts in the strain `u = (−A x, A y)`
+    /// about its centre. A sphere does the same in 3D.
     #[test]
     fn an_ellipse_holds_the_lattice_points_inside_it_and_starts_with_its_velocity() {
         let l0 = 0.01;
@@ -129,6 +130,17 @@ mod tests {
             (u[0] + 0.5).abs() < 1e-12 && (u[1] + 0.2).abs() < 1e-12,
             "{u:?}"
         );
+        // A sphere of 3.5 l0 in 3D holds the lattice points within 3.5 l0 of its centre.
+        let mut ball = FluidBlock::cuboid(vec![-0.035; 3], vec![0.035; 3]);
+        ball.shape = FluidShape::Ellipsoid;
+        let within = (-3i32..=3)
+            .flat_map(|i| {
+                (-3i32..=3).flat_map(move |j| (-3i32..=3).map(move |k| i * i + j * j + k * k))
+            })
+            .filter(|&r2| 4 * r2 <= 49)
+            .count();
+        assert_eq!(ball.lattice_points::<3>(l0).count(), within);
+        assert!(within > 150 && within < 7 * 7 * 7);
         // A box at rest fills every point of its rule and starts still.
         let block = FluidBlock::cuboid(vec![0.0, 0.0], vec![0.05, 0.03]);
         assert_eq!(block.lattice_points::<2>(l0).count(), 15);
