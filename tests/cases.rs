@@ -666,10 +666,11 @@ fn set_overrides_case_keys_and_the_memory_limit_is_a_case_key() {
             && text.contains("\n    weight = { kind = \"standard\" }\n"),
         "{text}"
     );
-    // The fixed step's Courant number at sqrt(2 g H₀), H₀ = 0.5 m: 3.130 m/s · 1 ms / 0.01 m.
+    // The fixed step's Courant number at sqrt(2 g H₀ + U₀²), H₀ = 0.5 m and the water at rest:
+    // 3.130 m/s · 1 ms / 0.01 m.
     assert!(
         text.contains(
-            "Courant number u Δt/l0 = 0.313 at the free-fall speed sqrt(2 g H₀) = 3.130 m/s"
+            "Courant number u Δt/l0 = 0.313 at the free-fall speed sqrt(2 g H₀ + U₀²) = 3.130 m/s"
         ),
         "{text}"
     );

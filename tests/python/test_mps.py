@@ -397,3 +397,18 @@ def test_stubs_match_the_module():
         [sys.executable, "-m", "mypy.stubtest", "mps._mps"], capture_output=True, text=True, cwd=ROOT
     )
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_a_fluid_block_starts_with_its_velocity_field_as_from_the_command_line():
+    case = mps.Case.from_toml(case_path("elliptical_drop_2d.toml"))
+    sim = mps.Simulation(case, threads=1)
+    x, u = sim.positions, sim.velocities
+    assert len(x) == 1313 and np.array_equal(u, np.column_stack([-10.0 * x[:, 0], 10.0 * x[:, 1]]))
+    assert sim.forces() == {} and case.forces == []
+    # A rigid rotation of a box instead, through Case.replace.
+    spun = case.replace({"geometry.fluid[0].shape": "box", "geometry.fluid[0].velocity_gradient": [[0.0, 2.0], [-2.0, 0.0]]})
+    x, u = mps.Simulation(spun, threads=1).positions, mps.Simulation(spun, threads=1).velocities
+    assert len(x) == 41 * 41 and np.allclose(u, np.column_stack([2.0 * x[:, 1], -2.0 * x[:, 0]]), atol=0.0, rtol=0.0)
+    with pytest.raises(mps.CaseError) as bad:
+        case.replace({"geometry.fluid[0].velocity": [1.0]})
+    assert bad.value.key == "geometry.fluid[0].velocity"

@@ -445,15 +445,7 @@ fn check_size(
     memory_gib: Option<f64>,
 ) -> Result<(), CaseError> {
     for (k, b) in fluid.iter().enumerate() {
-        let points: f64 = (0..dimension)
-            .map(|d| lattice_count(b.min[d], b.max[d], spacing))
-            .product();
-        let empty = points == 0.0
-            || match dimension {
-                2 => b.lattice_points::<2>(spacing).next().is_none(),
-                _ => b.lattice_points::<3>(spacing).next().is_none(),
-            };
-        if empty {
+        if !b.holds_a_lattice_point(spacing) {
             return Err(CaseError::Invalid {
                 key: format!("geometry.fluid[{k}]"),
                 value: box_text(&b.min, &b.max),
@@ -612,12 +604,26 @@ pub(super) fn resolve(file: CaseFile, name: &str, folder: &Path) -> Result<Case,
     for (k, b) in file.geometry.fluid.into_iter().enumerate() {
         let key = format!("geometry.fluid[{k}]");
         let (min, max) = corners(&key, b.min, b.max, dimension)?;
-        fluid.push(FluidBlock {
+        let block = FluidBlock {
             min,
             max,
             shape: b.shape.unwrap_or_default(),
             velocity: initial_velocity(&key, b.velocity, b.velocity_gradient, dimension)?,
-        });
+        };
+        if let (false, Some(v)) = (block.starting_speeds_are_finite(), &block.velocity) {
+            let reason = "gives a starting speed whose square is beyond the range of f64";
+            let squared = v.centre.iter().map(|u| u * u).sum::<f64>();
+            return Err(if squared.is_finite() {
+                CaseError::invalid(
+                    format!("{key}.velocity_gradient"),
+                    &v.gradient,
+                    format!("{reason} at a corner of the block"),
+                )
+            } else {
+                CaseError::invalid(format!("{key}.velocity"), &v.centre, reason)
+            });
+        }
+        fluid.push(block);
     }
     if fluid.is_empty() {
         return Err(CaseError::Invalid {

@@ -78,12 +78,62 @@ impl FluidBlock {
         }
     }
 
+    /// Whether it holds a lattice point, found without visiting them: along each axis the box rule
+    /// allows the indices `k` with `min + ε < k l0 ≤ max + ε`; an ellipsoid's sum of squares is
+    /// separable, so its smallest value over the box's points is that of the allowed index
+    /// nearest the centre on each axis.
+    pub fn holds_a_lattice_point(&self, spacing: f64) -> bool {
+        let eps = 0.01 * spacing;
+        let mut sum = 0.0;
+        for d in 0..self.min.len() {
+            let lo = ((self.min[d] + eps) / spacing).floor() + 1.0;
+            let hi = ((self.max[d] + eps) / spacing).floor();
+            if !(lo <= hi) {
+                return false;
+            }
+            if self.shape == FluidShape::Ellipsoid {
+                let centre = 0.5 * (self.min[d] + self.max[d]);
+                let half = 0.5 * (self.max[d] - self.min[d]);
+                let nearest = (centre / spacing).round().clamp(lo, hi);
+                sum += ((spacing * nearest - centre) / half).powi(2);
+            }
+        }
+        sum <= 1.0 + 1e-9
+    }
+
     /// Its lattice points, axis 0 outermost.
     pub fn lattice_points<const D: usize>(
         &self,
         spacing: f64,
     ) -> impl Iterator<Item = Vector<D>> + '_ {
         points_in::<D>(&self.min, &self.max, spacing).filter(|x| self.in_shape(x))
+    }
+
+    /// Whether the starting speed, and its square, are finite at every corner of its box (so
+    /// everywhere in it: the field is linear).
+    pub fn starting_speeds_are_finite(&self) -> bool {
+        let d = self.min.len();
+        (0..1usize << d).all(|corner| {
+            let x: Vec<f64> = (0..d)
+                .map(|k| {
+                    if corner >> k & 1 == 1 {
+                        self.max[k]
+                    } else {
+                        self.min[k]
+                    }
+                })
+                .collect();
+            match d {
+                2 => self
+                    .velocity_at(&Vector::<2>::from_fn(|k, _| x[k]))
+                    .norm_squared()
+                    .is_finite(),
+                _ => self
+                    .velocity_at(&Vector::<3>::from_fn(|k, _| x[k]))
+                    .norm_squared()
+                    .is_finite(),
+            }
+        })
     }
 
     /// The velocity a particle of it starts with at `x` \[m/s\].
@@ -141,6 +191,17 @@ mod tests {
             .count();
         assert_eq!(ball.lattice_points::<3>(l0).count(), within);
         assert!(within > 150 && within < 7 * 7 * 7);
+        // Whether a block holds a point is found without visiting them, for any size.
+        assert!(circle.holds_a_lattice_point(l0) && ball.holds_a_lattice_point(l0));
+        let mut corners = FluidBlock::cuboid(vec![0.024, 0.024], vec![0.051, 0.051]);
+        assert!(corners.holds_a_lattice_point(0.025));
+        corners.shape = FluidShape::Ellipsoid;
+        assert!(!corners.holds_a_lattice_point(0.025));
+        assert_eq!(corners.lattice_points::<2>(0.025).count(), 0);
+        let mut huge = FluidBlock::cuboid(vec![-1e6, -1e6, -1e6], vec![1e6, 1e6, 1e6]);
+        huge.shape = FluidShape::Ellipsoid;
+        assert!(huge.holds_a_lattice_point(l0));
+        assert!(!FluidBlock::cuboid(vec![0.001, 0.0], vec![0.009, 1e6]).holds_a_lattice_point(l0));
         // A box at rest fills every point of its rule and starts still.
         let block = FluidBlock::cuboid(vec![0.0, 0.0], vec![0.05, 0.03]);
         assert_eq!(block.lattice_points::<2>(l0).count(), 15);
