@@ -107,7 +107,7 @@ fn a_block_held_in_still_water_reads_its_buoyancy() {
     let (mut sum, mut rows) = ([0.0; 4], 0);
     while !sim.finished() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
-        if sim.time() >= 2.0 && sim.step_count() % 10 == 0 {
+        if sim.time() >= 2.0 && sim.step_count().is_multiple_of(10) {
             let f = mps_core::forces::force_readings(sim.particles(), case.forces(), 0.01);
             for (s, v) in sum.iter_mut().zip(f) {
                 *s += v;

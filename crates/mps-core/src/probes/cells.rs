@@ -110,9 +110,7 @@ impl<const D: usize> PressureCells<D> {
                 break;
             };
             cell[d] += 1;
-            for e in d + 1..D {
-                cell[e] = lo[e];
-            }
+            cell[d + 1..].copy_from_slice(&lo[d + 1..]);
         }
         found.sort_unstable();
         found

@@ -3,7 +3,7 @@
 //! solid's outer row under the face, centred on the face (half a spacing in front of the row), kept
 //! where the lattice point half a spacing in front of it is a place fluid can be.
 
-use super::{Obstacle, Solids, Tank};
+use super::{lattice_points, Obstacle, Solids, Tank};
 use crate::forces::FaceElement;
 use crate::particles::Vector;
 
@@ -45,32 +45,18 @@ fn face<const D: usize>(
     let mut lo = lateral.map(|r| r.0);
     let mut hi = lateral.map(|r| r.1);
     (lo[axis], hi[axis]) = (0, 0);
-    if (0..D).any(|d| lo[d] > hi[d]) {
-        return Vec::new();
-    }
-    let mut elements = Vec::new();
-    let mut at = lo;
-    loop {
-        let mut point = Vector::<D>::from_fn(|d, _| spacing * at[d] as f64);
-        point[axis] = face;
-        let mut front = point;
-        front[axis] += 0.5 * spacing * sign;
-        if wettable(&front, spacing, solids) {
-            elements.push(FaceElement {
+    lattice_points::<D>(lo, hi, spacing)
+        .filter_map(|mut point| {
+            point[axis] = face;
+            let mut front = point;
+            front[axis] += 0.5 * spacing * sign;
+            wettable(&front, spacing, solids).then(|| FaceElement {
                 point: point.iter().copied().collect(),
                 axis,
                 sign,
-            });
-        }
-        let Some(d) = (0..D).rev().find(|&d| at[d] < hi[d]) else {
-            break;
-        };
-        at[d] += 1;
-        for e in d + 1..D {
-            at[e] = lo[e];
-        }
-    }
-    elements
+            })
+        })
+        .collect()
 }
 
 impl Tank {
@@ -110,8 +96,8 @@ impl Obstacle {
         let lateral =
             std::array::from_fn(|d| (index(rows[d].0, spacing), index(rows[d].1, spacing)));
         let mut elements = Vec::new();
-        for axis in 0..D {
-            for (row, sign) in [(rows[axis].0, -1.0), (rows[axis].1, 1.0)] {
+        for (axis, &(lower, upper)) in rows.iter().enumerate() {
+            for (row, sign) in [(lower, -1.0), (upper, 1.0)] {
                 let at = row + 0.5 * spacing * sign;
                 elements.extend(face::<D>(axis, sign, at, lateral, spacing, solids));
             }

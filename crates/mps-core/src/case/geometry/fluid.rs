@@ -88,7 +88,7 @@ impl FluidBlock {
         for d in 0..self.min.len() {
             let lo = ((self.min[d] + eps) / spacing).floor() + 1.0;
             let hi = ((self.max[d] + eps) / spacing).floor();
-            if !(lo <= hi) {
+            if lo > hi || lo.is_nan() || hi.is_nan() {
                 return false;
             }
             if self.shape == FluidShape::Ellipsoid {
