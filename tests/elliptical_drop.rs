@@ -126,8 +126,8 @@ fn the_drop_starts_as_a_circle_in_its_strain() {
 /// volume the water should have, and the pressure equation makes room. Lind et al.'s shifting
 /// (`variational_lind`) keeps the particles spread evenly and the x semi-axis within 1.4 %. Neither
 /// reads the drop's pressure: its amplitude fitted over the fluid is 11–19 % low over time, the
-/// particles scatter about the exact field by 62–71 % of its centre value, and two thirds of them
-/// are at p = 0 at the end (`docs/validation.md` §10). The guards are the measured figures plus a
+/// particles scatter about the exact field by 62–71 % of its centre value, and two thirds to three
+/// quarters of them are at p = 0 at the end (`docs/validation.md` §10). The guards are the measured figures plus a
 /// margin.
 #[test]
 fn the_drop_keeps_its_shape_with_shifting_and_its_pressure_only_roughly() {
