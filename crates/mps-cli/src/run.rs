@@ -488,10 +488,7 @@ fn describe<const D: usize>(case: &Case, sim: &Simulation<D>) -> String {
         );
     }
     for f in case.forces() {
-        let (unit, area) = match case.dimension() {
-            2 => ("N per metre of depth", "m"),
-            _ => ("N", "m²"),
-        };
+        let (_, unit, area) = mps_core::forces::units(case.dimension());
         let _ = writeln!(
             t,
             "    force {} on {} [{unit}]: {} face elements, {} {area} wetted",

@@ -52,6 +52,15 @@ impl ForceProbe {
     }
 }
 
+/// The units of a force probe in `dimension` dimensions: its CSV columns' suffix, its reading's
+/// unit in words and its area's unit (`("N_per_m", "N per metre of depth", "m")` in 2D).
+pub fn units(dimension: usize) -> (&'static str, &'static str, &'static str) {
+    match dimension {
+        2 => ("N_per_m", "N per metre of depth", "m"),
+        _ => ("N", "N", "m²"),
+    }
+}
+
 /// What each of `forces` reads now: `D` components per probe, in their order \[N; N/m in 2D\]
 /// (see the module doc). Every element's pressure is read in one pass ([`pressures_at`]) and each
 /// probe sums its elements in their order, so the result is the same for any thread count.

@@ -14,7 +14,7 @@
 
 use crate::case::{Case, Tank};
 use crate::error::RunError;
-use crate::forces::{force_readings, ForceProbe};
+use crate::forces::{force_readings, units, ForceProbe};
 use crate::measures::FlowMeasures;
 use crate::probes::{gauge_readings, probe_readings, PressureProbe, WaveGauge};
 use crate::run::{Observer, StopReason};
@@ -97,21 +97,17 @@ impl SeriesKind {
                 gauges.iter().map(|g| format!("{}_m", g.name)).collect()
             }
             SeriesKind::Forces { probes, dimension } => {
-                let (unit, per) = match dimension {
-                    2 => ("N_per_m", "N per metre of depth"),
-                    _ => ("N", "N"),
-                };
+                let (unit, per, area) = units(*dimension);
                 h.push_str(&format!(
                     "# force probes [{per}]: the force of the pressure on a solid, F = -A Σ p n over its wetted face elements (A = l0^(D-1), n the normal into the fluid, p the pressure probe at the element's centre; an element with no particle in range adds nothing)\n"
                 ));
                 for p in probes {
                     h.push_str(&format!(
-                        "# {} on {}: {} face elements, {} m{} wetted\n",
+                        "# {} on {}: {} face elements, {} {area} wetted\n",
                         p.name,
                         p.solid,
                         p.elements.len(),
-                        p.wetted_area(),
-                        if *dimension == 2 { "" } else { "²" }
+                        p.wetted_area()
                     ));
                 }
                 probes

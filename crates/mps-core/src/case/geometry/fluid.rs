@@ -35,6 +35,14 @@ pub struct LinearVelocity {
     pub gradient: Vec<Vec<f64>>,
 }
 
+impl LinearVelocity {
+    /// Component `i` at the offset `offset(j)` from the centre along each axis `j` \[m/s\].
+    fn component(&self, i: usize, offset: impl Fn(usize) -> f64) -> f64 {
+        let gradient = self.gradient[i].iter().enumerate();
+        self.centre[i] + gradient.map(|(j, g)| g * offset(j)).sum::<f64>()
+    }
+}
+
 /// A block of fluid: the lattice points of `shape` in the box `(min, max]` \[m\].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FluidBlock {
@@ -63,17 +71,21 @@ impl FluidBlock {
         Region::<D>::of(&self.min, &self.max).contains(x, eps) && self.in_shape(x)
     }
 
+    /// The box's centre along axis `d` \[m\].
+    fn centre(&self, d: usize) -> f64 {
+        0.5 * (self.min[d] + self.max[d])
+    }
+
+    /// `((x − c)/h)²` along axis `d`, `h` the box's half-width: the ellipsoid's term.
+    fn ellipsoid_term(&self, d: usize, x: f64) -> f64 {
+        ((x - self.centre(d)) / (0.5 * (self.max[d] - self.min[d]))).powi(2)
+    }
+
     fn in_shape<const D: usize>(&self, x: &Vector<D>) -> bool {
         match self.shape {
             FluidShape::Box => true,
             FluidShape::Ellipsoid => {
-                let r: f64 = (0..D)
-                    .map(|d| {
-                        let half = 0.5 * (self.max[d] - self.min[d]);
-                        ((x[d] - 0.5 * (self.min[d] + self.max[d])) / half).powi(2)
-                    })
-                    .sum();
-                r <= 1.0 + 1e-9
+                (0..D).map(|d| self.ellipsoid_term(d, x[d])).sum::<f64>() <= 1.0 + 1e-9
             }
         }
     }
@@ -92,10 +104,8 @@ impl FluidBlock {
                 return false;
             }
             if self.shape == FluidShape::Ellipsoid {
-                let centre = 0.5 * (self.min[d] + self.max[d]);
-                let half = 0.5 * (self.max[d] - self.min[d]);
-                let nearest = (centre / spacing).round().clamp(lo, hi);
-                sum += ((spacing * nearest - centre) / half).powi(2);
+                let nearest = (self.centre(d) / spacing).round().clamp(lo, hi);
+                sum += self.ellipsoid_term(d, spacing * nearest);
             }
         }
         sum <= 1.0 + 1e-9
@@ -112,27 +122,21 @@ impl FluidBlock {
     /// Whether the starting speed, and its square, are finite at every corner of its box (so
     /// everywhere in it: the field is linear).
     pub fn starting_speeds_are_finite(&self) -> bool {
+        let Some(v) = &self.velocity else {
+            return true;
+        };
         let d = self.min.len();
         (0..1usize << d).all(|corner| {
-            let x: Vec<f64> = (0..d)
-                .map(|k| {
-                    if corner >> k & 1 == 1 {
-                        self.max[k]
-                    } else {
-                        self.min[k]
-                    }
-                })
-                .collect();
-            match d {
-                2 => self
-                    .velocity_at(&Vector::<2>::from_fn(|k, _| x[k]))
-                    .norm_squared()
-                    .is_finite(),
-                _ => self
-                    .velocity_at(&Vector::<3>::from_fn(|k, _| x[k]))
-                    .norm_squared()
-                    .is_finite(),
-            }
+            let offset = |k: usize| {
+                let x = if corner >> k & 1 == 1 {
+                    self.max[k]
+                } else {
+                    self.min[k]
+                };
+                x - self.centre(k)
+            };
+            let square: f64 = (0..d).map(|i| v.component(i, offset).powi(2)).sum();
+            square.is_finite()
         })
     }
 
@@ -140,12 +144,7 @@ impl FluidBlock {
     pub fn velocity_at<const D: usize>(&self, x: &Vector<D>) -> Vector<D> {
         match &self.velocity {
             None => Vector::<D>::zeros(),
-            Some(v) => Vector::<D>::from_fn(|i, _| {
-                v.centre[i]
-                    + (0..D)
-                        .map(|j| v.gradient[i][j] * (x[j] - 0.5 * (self.min[j] + self.max[j])))
-                        .sum::<f64>()
-            }),
+            Some(v) => Vector::<D>::from_fn(|i, _| v.component(i, |j| x[j] - self.centre(j))),
         }
     }
 }

@@ -221,17 +221,18 @@ fn solid_kind<const D: usize>(
         .or_else(|| tank_kind(x, spacing, solids.tanks))
 }
 
+/// The kind of the lattice point `x` and its starting velocity: fluid with the velocity of the
+/// first block that holds it, else what the solids make it, at rest (`None`: empty).
 fn classify<const D: usize>(
     x: &Vector<D>,
     spacing: f64,
     solids: &Solids,
     fluid: &[FluidBlock],
-) -> Option<ParticleKind> {
+) -> Option<(ParticleKind, Vector<D>)> {
     let eps = 0.01 * spacing;
-    if fluid.iter().any(|b| b.contains(x, eps)) {
-        Some(ParticleKind::Fluid)
-    } else {
-        solid_kind(x, spacing, solids)
+    match fluid.iter().find(|b| b.contains(x, eps)) {
+        Some(b) => Some((ParticleKind::Fluid, b.velocity_at(x))),
+        None => solid_kind(x, spacing, solids).map(|k| (k, Vector::<D>::zeros())),
     }
 }
 
@@ -321,16 +322,11 @@ pub fn generate<const D: usize>(
         extend(&b.min, &b.max, 0.0);
     }
     let (mut position, mut kind, mut velocity) = (Vec::new(), Vec::new(), Vec::new());
-    let eps = 0.01 * spacing;
     for x in lattice_points(lo, hi, spacing) {
-        if let Some(k) = classify(&x, spacing, solids, fluid) {
-            let block = fluid.iter().find(|b| b.contains(&x, eps));
-            velocity.push(match (k, block) {
-                (ParticleKind::Fluid, Some(b)) => b.velocity_at(&x),
-                _ => Vector::<D>::zeros(),
-            });
+        if let Some((k, u)) = classify(&x, spacing, solids, fluid) {
             position.push(x);
             kind.push(k);
+            velocity.push(u);
         }
     }
     let mut particles = Particles::new(position, kind);
