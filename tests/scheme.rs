@@ -3,9 +3,9 @@
 mod common;
 
 use mps_core::case::{Case, SchemeOptions};
-use mps_core::measures::max_fluid_speed;
 use mps_core::pressure::{Preconditioner, Solver, SolverWorkspace};
-use mps_core::{ParticleKind, Simulation};
+use mps_core::still_water::{StillWater, StillWaterFigures};
+use mps_core::Simulation;
 
 fn book_case() -> Case {
     common::shipped_case("dam_break_2d_book.toml")
@@ -188,131 +188,72 @@ fn multigrid_results_are_bitwise_identical_for_any_thread_count_at_20k_unknowns(
     );
 }
 
-/// What a hydrostatic run measured after settling.
-struct Hydrostatic {
-    dimension: usize,
-    /// Bottom-row pressure over t ≥ settle, its mean error against ρ g h (a fraction).
-    error: f64,
-    /// Std over time of the bottom-row mean over t ≥ settle, over ρ g H.
-    noise: f64,
-    /// Largest fluid speed over t ≥ settle [m/s].
-    max_speed: f64,
-    /// The still-water speed limit 0.05·sqrt(g H) [m/s].
-    speed_limit: f64,
-    /// Highest fluid particle at the end minus at the start [l0].
-    drift: f64,
-}
-
-/// Runs a hydrostatic case in `D` dimensions, measuring from t = `settle` on, and prints the
+/// Runs a hydrostatic case in `D` dimensions, measuring from t = `settle` on as the validation
+/// matrix does ([`StillWater`]: the bottom row's error and noise in % of ρgh), and prints the
 /// figures.
-fn hydrostatic<const D: usize>(case: Case, settle: f64) -> Hydrostatic {
-    let l0 = case.spacing();
+fn hydrostatic<const D: usize>(case: Case, settle: f64) -> StillWaterFigures {
     let mut sim = Simulation::<D>::from_case(&case);
-    let fluid_y = |sim: &Simulation<D>| -> Vec<f64> {
-        (0..sim.particles().len())
-            .filter(|&i| sim.particles().kind[i] == ParticleKind::Fluid)
-            .map(|i| sim.particles().position[i][1])
-            .collect()
-    };
-    let ys = fluid_y(&sim);
-    let bottom = ys.iter().copied().fold(f64::INFINITY, f64::min);
-    let top = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let bottom_row: Vec<usize> = (0..sim.particles().len())
-        .filter(|&i| {
-            sim.particles().kind[i] == ParticleKind::Fluid
-                && (sim.particles().position[i][1] - bottom).abs() < 0.01 * l0
-        })
-        .collect();
-    let h = top + 0.5 * l0 - bottom;
-    let depth = top + 0.5 * l0 - (bottom - 0.5 * l0);
-    let (mut means, mut max_speed) = (Vec::new(), 0.0f64);
+    let mut still = StillWater::of(&sim, settle).unwrap_or_else(|e| panic!("{e}"));
     while !sim.finished() {
         sim.step().unwrap_or_else(|e| panic!("{e}"));
-        if sim.time() >= settle {
-            max_speed = max_speed.max(max_fluid_speed(sim.particles()));
-            means.push(
-                bottom_row
-                    .iter()
-                    .map(|&i| sim.particles().pressure[i])
-                    .sum::<f64>()
-                    / bottom_row.len() as f64,
-            );
-        }
+        still.record(sim.time(), sim.particles().into());
     }
     assert!(
         sim.time() - settle >= 0.5 - 1e-9,
         "average over at least 0.5 s"
     );
-    let (mean, expected) = (
-        means.iter().sum::<f64>() / means.len() as f64,
-        case.density() * 9.8 * h,
-    );
-    let variance = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / means.len() as f64;
-    let end_top = fluid_y(&sim).into_iter().fold(f64::NEG_INFINITY, f64::max);
-    let result = Hydrostatic {
-        dimension: D,
-        error: (mean - expected) / expected,
-        noise: variance.sqrt() / (case.density() * 9.8 * depth),
-        max_speed,
-        speed_limit: 0.05 * (9.8 * depth).sqrt(),
-        drift: (end_top - top) / l0,
-    };
+    let f = still.figures().expect("samples after settling");
     eprintln!(
-        "{D}D hydrostatic: bottom-row pressure {mean:.2} Pa vs ρgh = {expected:.2} Pa ({:+.2} %, noise {:.2} % of ρgH), max speed after settling {max_speed:.4} m/s (limit {:.4}), surface drift {:+.2} l0",
-        100.0 * result.error,
-        100.0 * result.noise,
-        result.speed_limit,
-        result.drift
+        "{D}D hydrostatic from {settle} s: bottom-row pressure {:+.2} % of ρgh (noise {:.2} %), max speed {:.4} m/s (limit {:.4}), surface drift {:+.2} l0 (highest particle), {:+.2} l0 (columns' mean)",
+        f.bottom_error, f.bottom_noise, f.speed, f.speed_limit, f.top_drift, f.drift
     );
-    result
+    f
 }
 
 /// The bottom-row pressure within 5 % of ρgh.
-fn assert_hydrostatic_pressure(result: &Hydrostatic) {
+fn assert_hydrostatic_pressure(result: &StillWaterFigures) {
     assert!(
-        result.error.abs() <= 0.05,
-        "{}D: bottom-row pressure off by {:.2} %",
-        result.dimension,
-        100.0 * result.error
+        result.bottom_error.abs() <= 5.0,
+        "bottom-row pressure off by {:.2} %",
+        result.bottom_error
     );
 }
 
-/// The still-water target for the bottom-row mean: within 1 % of ρgh.
-const BOTTOM_ROW_TARGET: f64 = 0.01;
+/// The still-water target for the bottom-row mean: within 1 % of ρgh (in %).
+const BOTTOM_ROW_TARGET: f64 = 1.0;
 
 /// The guard on the coarse 3D tank's (H/l0 = 8) bottom-row mean, which misses the target:
 /// measured +1.22 % from 3 s and +1.36 % over 1–10 s, guarded at 1.5 %.
-const COARSE_3D_GUARD: f64 = 0.015;
+const COARSE_3D_GUARD: f64 = 1.5;
 
 /// The default scheme (variational gradient, number-density radius 3.1 l0, weakly compressible
 /// pressure equation, empty-space surface condition, artificial viscosity, bulk viscosity; the
 /// shipped `cases/hydrostatic_2d.toml` and `_3d.toml` state them explicitly) holds still water to
-/// the still-water targets: after settling, the bottom-row pressure within `error_limit` of ρgh
+/// the still-water targets: after settling, the bottom-row pressure within `error_limit` % of ρgh
 /// ([`BOTTOM_ROW_TARGET`], or [`COARSE_3D_GUARD`] for the coarse 3D tank), its noise (std over
-/// time) at most 2 % of ρgH, the fluid slower than 0.05·sqrt(g·H) and the surface within 0.2 l0
-/// of its start (docs/validation.md §5).
-fn assert_still_water(result: Hydrostatic, error_limit: f64) {
-    let d = result.dimension;
+/// time) at most 2 % of ρgh, the fluid slower than 0.05·sqrt(g·H) and the highest fluid particle
+/// within 0.2 l0 of its start (docs/validation.md §5).
+fn assert_still_water(result: StillWaterFigures, error_limit: f64) {
     assert!(
-        result.error.abs() <= error_limit,
-        "{d}D: bottom-row pressure off by {:.2} %",
-        100.0 * result.error
+        result.bottom_error.abs() <= error_limit,
+        "bottom-row pressure off by {:.2} %",
+        result.bottom_error
     );
     assert!(
-        result.noise <= 0.02,
-        "{d}D: bottom-row noise {:.2} % of ρgH",
-        100.0 * result.noise
+        result.bottom_noise <= 2.0,
+        "bottom-row noise {:.2} % of ρgh",
+        result.bottom_noise
     );
     assert!(
-        result.max_speed < result.speed_limit,
-        "{d}D: max speed {} m/s after settling (limit {})",
-        result.max_speed,
+        result.speed < result.speed_limit,
+        "max speed {} m/s after settling (limit {})",
+        result.speed,
         result.speed_limit
     );
     assert!(
-        result.drift.abs() < 0.2,
-        "{d}D: surface drift {} l0",
-        result.drift
+        result.top_drift.abs() < 0.2,
+        "surface drift {} l0",
+        result.top_drift
     );
 }
 
@@ -395,19 +336,7 @@ fn empty_space_condition_holds_the_still_water_surface_2d() {
     let drift = |scheme: SchemeOptions| {
         let case = common::with_scheme(&common::shipped_case("hydrostatic_2d.toml"), &scheme);
         let case = common::with(&case, &[("time.end", 2.5.into())]);
-        let mut sim = Simulation::<2>::from_case(&case);
-        let top = |sim: &Simulation<2>| {
-            let p = sim.particles();
-            (0..p.len())
-                .filter(|&i| p.kind[i] == ParticleKind::Fluid)
-                .map(|i| p.position[i][1])
-                .fold(f64::NEG_INFINITY, f64::max)
-        };
-        let start = top(&sim);
-        while !sim.finished() {
-            sim.step().unwrap_or_else(|e| panic!("{e}"));
-        }
-        (top(&sim) - start) / case.spacing()
+        hydrostatic::<2>(case, 2.0).top_drift
     };
     let empty = drift(set("empty_space"));
     let dirichlet = drift(set("variational_number_density"));
@@ -452,9 +381,9 @@ fn legacy_scheme_hydrostatic_pressure_matches_rho_g_h_3d() {
 fn legacy_scheme_still_water_stays_still_2d() {
     let result = hydrostatic::<2>(legacy_scheme("hydrostatic_2d.toml", 1.5), 0.5);
     assert!(
-        result.max_speed < result.speed_limit,
+        result.speed < result.speed_limit,
         "max speed {} m/s",
-        result.max_speed
+        result.speed
     );
 }
 
@@ -463,8 +392,8 @@ fn legacy_scheme_still_water_stays_still_2d() {
 fn legacy_scheme_still_water_stays_still_3d() {
     let result = hydrostatic::<3>(legacy_scheme("hydrostatic_3d.toml", 1.0), 0.4);
     assert!(
-        result.max_speed < result.speed_limit,
+        result.speed < result.speed_limit,
         "max speed {} m/s",
-        result.max_speed
+        result.speed
     );
 }

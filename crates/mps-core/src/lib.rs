@@ -39,6 +39,8 @@ pub mod series;
 pub mod shifting;
 pub mod signal;
 pub mod simulation;
+pub mod spheric;
+pub mod still_water;
 pub mod time;
 pub mod wall_friction;
 pub mod wall_normals;

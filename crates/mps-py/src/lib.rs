@@ -9,6 +9,7 @@ mod output;
 mod progress;
 mod signal;
 mod simulation;
+mod still_water;
 
 use pyo3::prelude::*;
 
@@ -21,6 +22,7 @@ fn _mps(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::PySimulation>()?;
     m.add_class::<operators::PyOperators>()?;
     m.add_class::<drop::PyEllipticalDrop>()?;
+    m.add_class::<still_water::PyStillWater>()?;
     m.add_function(wrap_pyfunction!(drop::elliptical_drop_exact, m)?)?;
     m.add_function(wrap_pyfunction!(output::read_pvd, m)?)?;
     m.add_function(wrap_pyfunction!(output::read_frame, m)?)?;
@@ -30,6 +32,7 @@ fn _mps(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(output::frame_forces, m)?)?;
     m.add_function(wrap_pyfunction!(signal::sensor_measures, m)?)?;
     m.add_function(wrap_pyfunction!(signal::martin_moyce_errors, m)?)?;
+    m.add_function(wrap_pyfunction!(signal::spheric_gauge_error, m)?)?;
     m.add_function(wrap_pyfunction!(case::option_sets, m)?)?;
     m.add_function(wrap_pyfunction!(case::option_set, m)?)?;
     m.add_function(wrap_pyfunction!(case::option_set_summary, m)?)?;

@@ -1,10 +1,13 @@
-//! `mps.sensor_measures` and `mps.martin_moyce_errors`: the validation's wall-sensor measures of a
-//! pressure series (`mps_core::signal::SensorMeasures`) and its Martin & Moyce errors of a front
-//! and column-height series (`mps_core::martin_moyce`), so that a series read from a run's CSV or
-//! gathered from a `Simulation` is measured by the code that measures the validation matrix.
+//! `mps.sensor_measures`, `mps.martin_moyce_errors` and `mps.spheric_gauge_error`: the
+//! validation's wall-sensor measures of a pressure series (`mps_core::signal::SensorMeasures`),
+//! its Martin & Moyce errors of a front and column-height series (`mps_core::martin_moyce`) and
+//! its SPHERIC Test 2 error of a gauge series (`mps_core::spheric`), so that a series read from a
+//! run's CSV or gathered from a `Simulation` is measured by the code that measures the validation
+//! matrix.
 
 use mps_core::martin_moyce::{Errors, WIDTH};
 use mps_core::signal::SensorMeasures;
+use mps_core::spheric::{checked_gauge_error, END};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -92,4 +95,26 @@ pub(crate) fn martin_moyce_errors<'py>(
     d.set_item("shifted", e.shifted)?;
     d.set_item("height", e.height)?;
     Ok(d)
+}
+
+/// The SPHERIC Test 2 error in % of a gauge's `heights` [m] (NaN: dry, read as 0) at `times` [s]
+/// against the experiment's readings `reference` (t, h), float64 (K, 2): the mean over the
+/// samples of |h − h_exp|, h_exp the first reading at or after each sample's time, divided by the
+/// largest reading up to `end` [s] (None: the validation's 1.5 s).
+#[pyfunction]
+#[pyo3(signature = (times, heights, reference, *, end = None))]
+pub(crate) fn spheric_gauge_error(
+    times: PyReadonlyArray1<'_, f64>,
+    heights: PyReadonlyArray1<'_, f64>,
+    reference: PyReadonlyArray2<'_, f64>,
+    end: Option<f64>,
+) -> PyResult<f64> {
+    let reference = points(&reference, "reference")?;
+    checked_gauge_error(
+        &copy(&times),
+        &copy(&heights),
+        &reference,
+        end.unwrap_or(END),
+    )
+    .map_err(|e| PyValueError::new_err(e.to_string()))
 }

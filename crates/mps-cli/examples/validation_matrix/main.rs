@@ -15,9 +15,11 @@
 
 use mps_core::case::{Case, SchemeOptions};
 use mps_core::martin_moyce::{self, WIDTH as MM_A};
-use mps_core::measures::max_fluid_speed;
 use mps_core::probes::{gauge_readings, probe_pressure};
-use mps_core::{ParticleKind, Simulation, Vector};
+use mps_core::signal::impact_time;
+use mps_core::spheric::{self, END};
+use mps_core::still_water::{StillWater, StillWaterFigures};
+use mps_core::{Simulation, Vector};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -32,8 +34,6 @@ mod thesis;
 const SPHERIC_L0: (f64, f64) = (0.04, 0.03);
 /// The sets SPHERIC Test 2 also runs at the finer spacing.
 const FINE_SPHERIC: [&str; 2] = ["default", "legacy"];
-/// SPHERIC Test 2's impact: the first time P1 reads more than this [Pa].
-const SPHERIC_IMPACT: f64 = 1000.0;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -70,94 +70,18 @@ fn run<const D: usize>(
     None
 }
 
-/// Still water (`cases/hydrostatic_2d.toml` with the scheme), `end` seconds: max speed after 1 s
-/// [m/s], bottom-row time-mean error and noise (% of ρgH), spatial noise (the time mean after 1 s
-/// of the std over inner fluid of `p_i − ρg(h − y_i)`, % of ρgH), surface drift (l0), mean
-/// `n*/n⁰ − 1` of inner fluid at the end (%).
-struct Still {
-    speed: f64,
-    limit: f64,
-    error: f64,
-    noise: f64,
-    spatial: f64,
-    drift: f64,
-    density: f64,
-}
-
-fn still(scheme: SchemeOptions, end: f64) -> Result<Still, String> {
+/// Still water (`cases/hydrostatic_2d.toml` with the scheme), `end` seconds, measured from 1 s on
+/// ([`StillWater`]).
+fn still(scheme: SchemeOptions, end: f64) -> Result<StillWaterFigures, String> {
     let c = case("hydrostatic_2d.toml", scheme, &[("time.end", end.into())]);
-    let l0 = c.spacing();
     let mut sim = Simulation::<2>::from_case(&c);
-    let fluid: Vec<usize> = (0..sim.particles().len())
-        .filter(|&i| sim.particles().kind[i] == ParticleKind::Fluid)
-        .collect();
-    let y = |s: &Simulation<2>, i: usize| s.particles().position[i][1];
-    let bottom = fluid
-        .iter()
-        .map(|&i| y(&sim, i))
-        .fold(f64::INFINITY, f64::min);
-    let top = fluid
-        .iter()
-        .map(|&i| y(&sim, i))
-        .fold(f64::NEG_INFINITY, f64::max);
-    let height = top - bottom + l0;
-    let rho_g_h = c.density() * 9.8 * (top + 0.5 * l0 - bottom);
-    let row: Vec<usize> = fluid
-        .iter()
-        .copied()
-        .filter(|&i| (y(&sim, i) - bottom).abs() < 0.01 * l0)
-        .collect();
-    let surface = |s: &Simulation<2>| {
-        // Mean height of the highest fluid particle per column (the surface row).
-        let mut columns = std::collections::BTreeMap::new();
-        for &i in &fluid {
-            let key = (s.particles().position[i][0] / l0).round() as i64;
-            let e = columns.entry(key).or_insert(f64::NEG_INFINITY);
-            *e = f64::max(*e, y(s, i));
-        }
-        columns.values().sum::<f64>() / columns.len() as f64
-    };
-    let initial_surface = surface(&sim);
-    let (mut means, mut scatter, mut speed) = (Vec::new(), Vec::new(), 0.0f64);
-    let rho_g = c.density() * 9.8;
-    if let Some(trip) = run(&mut sim, |s| {
-        if s.time() >= 1.0 {
-            let p = s.particles();
-            speed = speed.max(max_fluid_speed(p));
-            means.push(row.iter().map(|&i| p.pressure[i]).sum::<f64>() / row.len() as f64);
-            let deviation: Vec<f64> = (fluid.iter())
-                .filter(|&&i| !p.surface[i])
-                .map(|&i| p.pressure[i] - rho_g * (top + 0.5 * l0 - p.position[i][1]))
-                .collect();
-            let m = deviation.iter().sum::<f64>() / deviation.len() as f64;
-            let variance = deviation.iter().map(|d| (d - m).powi(2)).sum::<f64>();
-            scatter.push((variance / deviation.len() as f64).sqrt());
-        }
-    }) {
+    let mut still = StillWater::of(&sim, 1.0).map_err(|e| e.to_string())?;
+    if let Some(trip) = run(&mut sim, |s| still.record(s.time(), s.particles().into())) {
         return Err(trip);
     }
-    let mean = means.iter().sum::<f64>() / means.len() as f64;
-    let noise = (means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / means.len() as f64).sqrt();
-    let n0 = sim.parameters().reference.n0_density;
-    let inner: Vec<usize> = fluid
-        .iter()
-        .copied()
-        .filter(|&i| !sim.particles().surface[i])
-        .collect();
-    let density = inner
-        .iter()
-        .map(|&i| sim.particles().number_density[i] / n0 - 1.0)
-        .sum::<f64>()
-        / inner.len() as f64;
-    Ok(Still {
-        speed,
-        limit: 0.05 * (9.8 * height).sqrt(),
-        error: 100.0 * (mean - rho_g_h) / rho_g_h,
-        noise: 100.0 * noise / rho_g_h,
-        spatial: 100.0 * scatter.iter().sum::<f64>() / scatter.len() as f64 / rho_g_h,
-        drift: (surface(&sim) - initial_surface) / l0,
-        density: 100.0 * density,
-    })
+    still
+        .figures()
+        .ok_or_else(|| "no sample from 1 s on".to_owned())
 }
 
 /// Martin & Moyce at `a/l0`: front error raw and shifted (+0.175) over T ∈ [0.4, 3], height error
@@ -186,7 +110,6 @@ fn martin_moyce(scheme: SchemeOptions, ratio: f64) -> Result<[f64; 3], String> {
 /// (a dry gauge counts as 0, as the experiment reads), P1's impact time (first p > 1 kPa, s) and
 /// peak (kPa), and the run's wall time (s).
 fn spheric(scheme: SchemeOptions, spacing: f64) -> Result<[f64; 5], String> {
-    const END: f64 = 1.5;
     let c = case(
         "spheric_test2_3d.toml",
         scheme,
@@ -218,46 +141,27 @@ fn spheric(scheme: SchemeOptions, spacing: f64) -> Result<[f64; 5], String> {
             .into_iter()
             .enumerate()
         {
-            heights[k].push(if h.is_nan() { 0.0 } else { h });
+            heights[k].push(h);
         }
     }) {
         return Err(trip);
     }
     let experiment = data("spheric_test2_kleefsman2005.csv");
-    let nearest = |column: usize, t: f64| {
-        let k = experiment
-            .partition_point(|r| r[0] < t)
-            .min(experiment.len() - 1);
-        experiment[k][column]
-    };
     // Columns: time, P1…P8, H1…H4.
     let error = |k: usize, column: usize| {
-        let max = (experiment.iter())
-            .filter(|r| r[0] <= END)
-            .map(|r| r[column])
-            .fold(f64::NEG_INFINITY, f64::max);
-        let sum: f64 = (times.iter().zip(&heights[k]))
-            .map(|(t, h)| (h - nearest(column, *t)).abs())
-            .sum();
-        100.0 * sum / times.len() as f64 / max
+        let reference: Vec<(f64, f64)> = experiment.iter().map(|r| (r[0], r[column])).collect();
+        spheric::gauge_error(&times, &heights[k], &reference, END)
     };
-    let impact = impact_time(times.iter().copied().zip(pressure.iter().copied()));
+    let impact = impact_time(&times, &pressure, spheric::IMPACT_PRESSURE).unwrap_or(f64::NAN);
     let peak = pressure.iter().copied().fold(f64::NAN, f64::max) / 1e3;
     let seconds = clock.elapsed().as_secs_f64();
     Ok([error(0, 10), error(1, 12), impact, peak, seconds])
 }
 
-/// The first time of `(t, p)` samples with `p >` [`SPHERIC_IMPACT`] (NaN if none).
-fn impact_time(mut samples: impl Iterator<Item = (f64, f64)>) -> f64 {
-    samples
-        .find(|&(_, p)| p > SPHERIC_IMPACT)
-        .map_or(f64::NAN, |(t, _)| t)
-}
-
 struct Row {
     name: &'static str,
     lobovsky: lobovsky::Runs,
-    still: Result<Still, String>,
+    still: Result<StillWaterFigures, String>,
     mm: Vec<(f64, Result<[f64; 3], String>)>,
     spheric: Vec<(f64, Result<[f64; 5], String>)>,
     thesis: Result<thesis::Thesis, String>,
@@ -347,9 +251,10 @@ fn main() {
         .map(|(r, cost)| Row { cost, ..r })
         .collect();
     let experiment = data("spheric_test2_kleefsman2005.csv");
-    let p1_impact = impact_time(experiment.iter().map(|r| (r[0], r[1])));
+    let (t_exp, p1_exp): (Vec<f64>, Vec<f64>) = experiment.iter().map(|r| (r[0], r[1])).unzip();
+    let p1_impact = impact_time(&t_exp, &p1_exp, spheric::IMPACT_PRESSURE).unwrap_or(f64::NAN);
     let p1_peak = (experiment.iter())
-        .filter(|r| r[0] <= 1.5)
+        .filter(|r| r[0] <= END)
         .map(|r| r[1])
         .fold(f64::NEG_INFINITY, f64::max);
     let lobovsky_experiment = lobovsky::experiment();
@@ -365,14 +270,14 @@ fn main() {
     ));
     let lobovsky_rows: Vec<_> = (rows.iter()).map(|r| (r.name, &r.lobovsky)).collect();
     t.push_str(&lobovsky::section(&lobovsky_rows, &lobovsky_experiment));
-    let _ = writeln!(t, "\n## Still water (`cases/hydrostatic_2d.toml`, 10 s, 20 × 20 particles)\n\nTargets: max speed after 1 s < 0.05·sqrt(gH), bottom-row time-mean within 1 % of ρgh, noise (std over time of the bottom-row mean) ≤ 2 % of ρgH, surface drift < 0.2 l0. Spatial noise: the std over inner fluid particles of p − ρg(H − y), averaged over t ≥ 1 s, % of ρgH.\n\n| set | max speed after 1 s (limit) | bottom-row mean | noise | spatial noise | surface drift | mean n*/n⁰ − 1 (inner) |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(t, "\n## Still water (`cases/hydrostatic_2d.toml`, 10 s, 20 × 20 particles)\n\nTargets: max speed after 1 s < 0.05·sqrt(gH), bottom-row time-mean within 1 % of ρgh, noise (std over time of the bottom-row mean) ≤ 2 % (of ρgh, h the head over the bottom row's centres), surface drift (the mean of the columns' highest fluid centres) < 0.2 l0. Spatial noise: the std over inner fluid particles of p − ρg(H − y), averaged over t ≥ 1 s, % of ρgh (`mps_core::still_water`).\n\n| set | max speed after 1 s (limit) | bottom-row mean | noise | spatial noise | surface drift | mean n*/n⁰ − 1 (inner) |\n|---|---|---|---|---|---|---|");
     for r in &rows {
         match &r.still {
             Ok(s) => {
                 let _ = writeln!(
                     t,
                     "| {} | {:.4} ({:.4}) m/s | {:+.2} % | {:.2} % | {:.2} % | {:+.2} l0 | {:+.2} % |",
-                    r.name, s.speed, s.limit, s.error, s.noise, s.spatial, s.drift, s.density
+                    r.name, s.speed, s.speed_limit, s.bottom_error, s.bottom_noise, s.spatial_noise, s.drift, s.density_error
                 );
             }
             Err(e) => {

@@ -1,8 +1,9 @@
 //! The scorecard of the validation matrix: each option set against the accuracy targets of the
 //! new default (`docs/validation.md` §7), pass or fail per target group.
 
-use super::{Row, Still};
+use super::Row;
 use mps_core::signal::SensorMeasures;
+use mps_core::still_water::StillWaterFigures;
 use std::fmt::Write as _;
 
 /// One target: its short name and whether it is met (`None`: not measured, the run tripped).
@@ -53,7 +54,7 @@ fn groups(
     legacy_cost: Option<f64>,
 ) -> Vec<Group> {
     let still = r.still.as_ref().ok();
-    let s = |f: &dyn Fn(&Still) -> bool| still.map(f);
+    let s = |f: &dyn Fn(&StillWaterFigures) -> bool| still.map(f);
     let halving = match (&r.lobovsky.coarse, &r.lobovsky.half) {
         (Ok(a), Ok(b)) => {
             let change = |f: &dyn Fn(&SensorMeasures) -> f64, limit: f64| {
@@ -83,9 +84,9 @@ fn groups(
         Group {
             name: "still water",
             checks: vec![
-                ("speed < 0.05 √(gH)", s(&|s| s.speed < s.limit)),
-                ("bottom mean ±1 %", s(&|s| s.error.abs() <= 1.0)),
-                ("noise ≤ 2 %", s(&|s| s.noise <= 2.0)),
+                ("speed < 0.05 √(gH)", s(&|s| s.speed < s.speed_limit)),
+                ("bottom mean ±1 %", s(&|s| s.bottom_error.abs() <= 1.0)),
+                ("noise ≤ 2 %", s(&|s| s.bottom_noise <= 2.0)),
                 ("drift < 0.2 l0", s(&|s| s.drift.abs() < 0.2)),
             ],
         },

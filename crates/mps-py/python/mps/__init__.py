@@ -9,8 +9,9 @@ A thin layer over the Rust core (`mps-core`): every formula, default and check l
 
 `mps.read_output(folder)` reads a run's frames, `mps.Operators` applies the MPS operators to any
 point set; `mps.sensor_measures` (a pressure probe's series), `mps.martin_moyce_errors` (a
-front and column-height series) and `mps.EllipticalDrop` (a run of Monaghan's drop) measure as
-the validation does; `mps.plot` (matplotlib, `pip install mps-py[plot]`) draws snapshots.
+front and column-height series), `mps.spheric_gauge_error` (a wave gauge's series against
+SPHERIC Test 2), `mps.EllipticalDrop` (a run of Monaghan's drop) and
+`mps.StillWater` (a tank of water at rest) measure as the validation does; `mps.plot` (matplotlib, `pip install mps-py[plot]`) draws snapshots.
 """
 
 from ._mps import (
@@ -21,6 +22,7 @@ from ._mps import (
     Operators,
     RunError,
     Simulation,
+    StillWater,
     __version__,
     elliptical_drop_exact,
     martin_moyce_errors,
@@ -28,6 +30,7 @@ from ._mps import (
     option_set_summary,
     option_sets,
     sensor_measures,
+    spheric_gauge_error,
 )
 from .output import Frame, Output, read_output, read_series_csv
 
@@ -41,6 +44,7 @@ __all__ = [
     "Output",
     "RunError",
     "Simulation",
+    "StillWater",
     "__version__",
     "elliptical_drop_exact",
     "martin_moyce_errors",
@@ -50,4 +54,5 @@ __all__ = [
     "read_output",
     "read_series_csv",
     "sensor_measures",
+    "spheric_gauge_error",
 ]

@@ -7,7 +7,7 @@ from typing import Any, Callable, Dict, List, Literal, Optional, Tuple, Union, f
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Case", "CaseError", "EllipticalDrop", "MpsError", "Operators", "RunError", "Simulation", "__version__", "elliptical_drop_exact", "frame_forces", "frame_gauges", "frame_measures", "frame_pressure_at", "martin_moyce_errors", "option_set", "option_set_summary", "option_sets", "read_frame", "read_pvd", "sensor_measures"]
+__all__ = ["Case", "CaseError", "EllipticalDrop", "MpsError", "Operators", "RunError", "Simulation", "StillWater", "__version__", "elliptical_drop_exact", "frame_forces", "frame_gauges", "frame_measures", "frame_pressure_at", "martin_moyce_errors", "option_set", "option_set_summary", "option_sets", "read_frame", "read_pvd", "sensor_measures", "spheric_gauge_error"]
 
 __version__: str
 
@@ -172,6 +172,22 @@ class EllipticalDrop:
     ) -> Dict[str, Any]: ...
     def figures(self) -> Optional[Dict[str, Any]]: ...
 
+@final
+class StillWater:
+    """A still-water run of a case, measured as the validation matrix scores it."""
+
+    def __new__(cls, case: Case, *, settled: float = 1.0) -> StillWater: ...
+    def add(
+        self,
+        t: float,
+        positions: npt.NDArray[np.float64],
+        velocities: npt.NDArray[np.float64],
+        pressure: npt.NDArray[np.float64],
+        number_density: npt.NDArray[np.float64],
+        surface: npt.NDArray[np.bool_],
+    ) -> None: ...
+    def figures(self) -> Optional[Dict[str, float]]: ...
+
 def elliptical_drop_exact(radius: float, strain_rate: float, t: float, *, density: float) -> Dict[str, float]: ...
 def read_pvd(path: Union[str, PathLike[str]]) -> List[Tuple[float, Path]]: ...
 def read_frame(path: Union[str, PathLike[str]]) -> Dict[str, npt.NDArray[np.float64]]: ...
@@ -216,6 +232,13 @@ def martin_moyce_errors(
     height_reference: npt.NDArray[np.float64],
     width: Optional[float] = None,
 ) -> Dict[str, float]: ...
+def spheric_gauge_error(
+    times: npt.NDArray[np.float64],
+    heights: npt.NDArray[np.float64],
+    reference: npt.NDArray[np.float64],
+    *,
+    end: Optional[float] = None,
+) -> float: ...
 def option_sets() -> List[str]: ...
 def option_set(name: str) -> Dict[str, Any]: ...
 def option_set_summary(name: str) -> str: ...
