@@ -187,6 +187,29 @@ fn still_water(
         steps.iter().all(|r| r[noise] < 0.05 * rho_g_h),
         "floor pressure noise over 5 % of ρgH"
     );
+    // The start's pressure is 0 everywhere, the surrounded fluid's too. With the case's options
+    // (the default's) no surrounded particle is at p = 0 after the first step; the β test also
+    // flags the row under the surface, which the top row surrounds, and those carry pressure
+    // (the empty-space condition).
+    let column = |name: &str| diagnostics.iter().position(|c| c == name).unwrap();
+    let (flagged, zero) = (
+        column("enclosed_surface_fraction"),
+        column("enclosed_zero_pressure_fraction"),
+    );
+    assert!(steps[0][zero] > 0.2, "the start's zero pressure counted");
+    let most = |k: usize| 100.0 * steps[1..].iter().map(|r| r[k]).fold(0.0, f64::max);
+    println!(
+        "{label} surrounded fluid after the start: at most {:.1} % flagged free surface, {:.1} % at p = 0",
+        most(flagged),
+        most(zero)
+    );
+    if scheme.is_none() {
+        assert_eq!(
+            most(zero),
+            0.0,
+            "{label}: a hole in the pressure of still water"
+        );
+    }
     std::fs::remove_dir_all(folder).unwrap();
 }
 

@@ -242,7 +242,7 @@ fn legacy_stabilisation_leaves_the_flow_before_1_2_s_within_5_percent_of_the_boo
 fn enclosed_surface(scheme: SchemeOptions) -> [[f64; 4]; 2] {
     let case = common::with_scheme(&common::shipped_case("dam_break_2d.toml"), &scheme);
     let mut sim = Simulation::<2>::from_case(&case);
-    let radius = 2.1 * case.spacing();
+    let radius = measures::ENCLOSURE_RADIUS * case.spacing();
     let loaded = 0.2 * THESIS_HYDROSTATIC_PA;
     let mut fractions = [[0.0; 4]; 2];
     for (k, t) in [0.4, 0.8].into_iter().enumerate() {

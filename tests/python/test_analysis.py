@@ -143,6 +143,9 @@ def test_measures_are_the_cores():
     assert start["column_height"] == pytest.approx(0.5, abs=1e-12)
     assert start["kinetic_energy"] == 0.0 and start["max_speed"] == 0.0
     assert start["floor_pressure_noise"] == 0.0  # no pressure before the first step
+    # Before the first step nothing is flagged free surface and every pressure is 0: all the
+    # fluid that fluid surrounds (a neighbour within 2.1 l0 in each open quadrant) is "at p = 0".
+    assert start["enclosed_surface"] == 0.0 and start["enclosed_zero_pressure"] > 0.85
     sim.run(until=0.2)
     later = sim.measures()
     assert later["front"] > start["front"] and later["column_height"] < start["column_height"]
@@ -150,6 +153,9 @@ def test_measures_are_the_cores():
     assert 0 < later["density_error_mean"] <= later["density_error_max"]
     # The bottom rows' particle-to-particle pressure noise: some, well under a tenth of ρgH₀.
     assert 0 < later["floor_pressure_noise"] < 0.1 * 1000 * 9.8 * 0.5
+    # The β test flags the rows under the surface too; with the empty-space condition none of the
+    # surrounded fluid is held at p = 0 before the impact.
+    assert 0 < later["enclosed_surface"] < 0.1 and later["enclosed_zero_pressure"] == 0.0
 
 
 def test_measures_of_a_frame_equal_those_of_the_simulation(tmp_path):

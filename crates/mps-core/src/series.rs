@@ -120,7 +120,7 @@ impl SeriesKind {
                     .collect()
             }
             SeriesKind::Diagnostics(_) => {
-                h.push_str("# diagnostics: front and column height [m] from the first tank's lower-x wall face and floor; energies [J] (per metre of depth in 2D); density error |n* - n0|/n0 over inner fluid; floor pressure noise [Pa]: the particle-to-particle noise of the two fluid rows above the floor (each particle's pressure less the linear fit of its bottom-row neighbours' within 2.1 l0, root mean square); CG of the step (0 at the start); step wall time [s]\n");
+                h.push_str("# diagnostics: front and column height [m] from the first tank's lower-x wall face and floor; energies [J] (per metre of depth in 2D); density error |n* - n0|/n0 over inner fluid; floor pressure noise [Pa]: the particle-to-particle noise of the two fluid rows above the floor (each particle's pressure less the linear fit of its bottom-row neighbours' within 2.1 l0, root mean square); the shares of the fluid flagged free surface, and at p = 0, though fluid surrounds them (a fluid particle within 2.1 l0 in every open quadrant or octant); CG of the step (0 at the start); step wall time [s]\n");
                 [
                     "dt_s",
                     "front_m",
@@ -131,6 +131,8 @@ impl SeriesKind {
                     "density_error_mean",
                     "density_error_max",
                     "floor_pressure_noise_Pa",
+                    "enclosed_surface_fraction",
+                    "enclosed_zero_pressure_fraction",
                     "ghosts",
                     "cg_iterations",
                     "cg_residual",
@@ -287,6 +289,8 @@ impl SeriesOutput {
                     m.density_error.mean,
                     m.density_error.max,
                     m.floor_pressure_noise,
+                    m.enclosed_surface,
+                    m.enclosed_zero_pressure,
                     sim.statistics().ghosts as f64,
                     r.solve.iterations as f64,
                     r.solve.relative_residual,

@@ -220,5 +220,7 @@ pub(crate) fn measures_dict<'py>(
     d.set_item("density_error_mean", m.density_error.mean)?;
     d.set_item("density_error_max", m.density_error.max)?;
     d.set_item("floor_pressure_noise", m.floor_pressure_noise)?;
+    d.set_item("enclosed_surface", m.enclosed_surface)?;
+    d.set_item("enclosed_zero_pressure", m.enclosed_zero_pressure)?;
     Ok(d)
 }

@@ -374,7 +374,8 @@ impl PySimulation {
     /// `mechanical_energy` [J, per metre of depth in 2D], `max_speed` [m/s], and
     /// `density_error_mean` / `density_error_max` (|n* − n⁰|/n⁰ over inner fluid), and
     /// `floor_pressure_noise` [Pa] (the particle-to-particle pressure noise of the two fluid rows
-    /// above the first tank's floor).
+    /// above the first tank's floor), and `enclosed_surface` / `enclosed_zero_pressure` (the
+    /// shares of the fluid flagged free surface, and at p = 0, though fluid surrounds them).
     fn measures<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = with_simulation!(&self.inner, s => FlowMeasures::of(s, self.case.tanks().first()));
         measures_dict(py, &m)

@@ -26,6 +26,10 @@ pub use pressure_noise::{
 /// bulk's particles by it ([`bulk_fluid`]).
 pub const CONNECTIVITY_RADIUS: f64 = 2.1;
 
+/// The radius in l0 within which [`FlowMeasures`] looks for fluid around a particle in every
+/// orthant ([`enclosed_surface_fraction`], [`enclosed_zero_pressure_fraction`]).
+pub const ENCLOSURE_RADIUS: f64 = 2.1;
+
 /// Whether each particle is a fluid particle with a fluid neighbour within `radius`.
 pub fn connected_fluid<const D: usize>(particles: &Particles<D>, radius: f64) -> Vec<bool> {
     let fluid: Vec<bool> = particles
@@ -252,6 +256,12 @@ pub struct FlowMeasures {
     /// The particle-to-particle pressure noise along the floor \[Pa\] ([`floor_pressure_noise`];
     /// NaN without a tank).
     pub floor_pressure_noise: f64,
+    /// The share of the fluid flagged free surface though fluid surrounds it within
+    /// [`ENCLOSURE_RADIUS`] l0 ([`enclosed_surface_fraction`]).
+    pub enclosed_surface: f64,
+    /// The share of the fluid at `p = 0` though fluid surrounds it within [`ENCLOSURE_RADIUS`]
+    /// l0 ([`enclosed_zero_pressure_fraction`]).
+    pub enclosed_zero_pressure: f64,
 }
 
 impl FlowMeasures {
@@ -286,6 +296,8 @@ impl FlowMeasures {
             max_speed: max_fluid_speed(s),
             density_error: density_error(s, p.reference.n0_density),
             floor_pressure_noise: tank.map_or(f64::NAN, |t| floor_pressure_noise(s, t, l0)),
+            enclosed_surface: enclosed_surface_fraction(s, ENCLOSURE_RADIUS * l0),
+            enclosed_zero_pressure: enclosed_zero_pressure_fraction(s, ENCLOSURE_RADIUS * l0),
         }
     }
 }
