@@ -217,6 +217,9 @@ def test_the_examples_run(tmp_path):
     done = subprocess.run([sys.executable, str(examples / "parameter_study.py")], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert done.stdout.count("\n| ") == 4, done.stdout  # a table row per variant
+    done = subprocess.run([sys.executable, str(examples / "still_water.py"), "0.4"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count("| yes |") + done.stdout.count("| no |") == 4, done.stdout
 
 
 def test_sensor_measures_are_the_validations():

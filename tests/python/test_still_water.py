@@ -42,6 +42,7 @@ def figures_by_numpy(start, samples, spacing, rho_g, n0):
         "bottom_noise": 100.0 * np.std(means) / rho_g_h,
         "spatial_noise": 100.0 * np.mean(scatter) / rho_g_h,
         "drift": (surface(x) - surface(x0)) / spacing,
+        "top_drift": (x[fluid, 1].max() - y0.max()) / spacing,
         "density_error": 100.0 * np.mean(n[fluid & ~s] / n0 - 1.0),
     }
 

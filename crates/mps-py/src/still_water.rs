@@ -97,8 +97,9 @@ impl PyStillWater {
     /// A dict: `speed` (the fluid's largest speed [m/s]) and `speed_limit` (0.05 sqrt(g H)),
     /// `bottom_error` (the bottom row's time-mean pressure against ρgh, %), `bottom_noise` (its
     /// std over time, % of ρgh), `spatial_noise` (the time mean of the std over the inner fluid
-    /// of p − ρg(y_surface − y), % of ρgh), `drift` (the surface at the last state less at the
-    /// start [l0]) and `density_error` (the inner fluid's mean n*/n⁰ − 1 then, %).
+    /// of p − ρg(y_surface − y), % of ρgh), `drift` (the mean over the lattice's columns of their
+    /// highest fluid centre at the last state less at the start [l0]), `top_drift` (the highest
+    /// fluid centre's [l0]) and `density_error` (the inner fluid's mean n*/n⁰ − 1 then, %).
     fn figures<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let Some(f) = self.inner.figures() else {
             return Ok(None);
@@ -110,6 +111,7 @@ impl PyStillWater {
         d.set_item("bottom_noise", f.bottom_noise)?;
         d.set_item("spatial_noise", f.spatial_noise)?;
         d.set_item("drift", f.drift)?;
+        d.set_item("top_drift", f.top_drift)?;
         d.set_item("density_error", f.density_error)?;
         Ok(Some(d))
     }
