@@ -21,8 +21,8 @@
 //! their highest fluid centre, less that at the start, in l0), the highest fluid centre's drift
 //! (in l0) and the mean `n*/n⁰ − 1` of the fluid not flagged free surface, in %. The columns' mean
 //! is the validation matrix's drift; where the top layer re-packs off the lattice (the coarse 3D
-//! tank) a column whose top particle has moved to a neighbouring column reads a layer low, and
-//! the highest centre, which reads the top of the layer, is the tests' measure.
+//! tank) a column left without a particle in it reads a layer low, and the highest centre, which
+//! reads the top of the layer, is the tests' measure.
 
 use crate::particles::{ParticleKind, Particles, Vector};
 use crate::simulation::Simulation;
