@@ -41,22 +41,31 @@ pub enum GaugeInputError {
     Dry(f64),
 }
 
-/// A gauge's error in % of the experiment's largest reading: the run's `heights` \[m\] at `times`
-/// \[s\] against the experiment's `(t, h)` readings `reference`, its largest reading taken up to
-/// `end` \[s\].
+/// The sum over the samples of `|h − h_exp|` \[m\].
+fn deviation_sum(times: &[f64], heights: &[f64], reference: &[(f64, f64)]) -> f64 {
+    let experiment = |t: f64| {
+        let k = (reference.partition_point(|r| r.0 < t)).min(reference.len() - 1);
+        reference[k].1
+    };
+    (times.iter().zip(heights))
+        .map(|(&t, &h)| (if h.is_nan() { 0.0 } else { h } - experiment(t)).abs())
+        .sum()
+}
+
+/// A gauge's mean deviation \[m\]: the mean over the run's `heights` \[m\] at `times` \[s\] of
+/// `|h − h_exp|` against the experiment's `(t, h)` readings `reference`.
+pub fn gauge_deviation(times: &[f64], heights: &[f64], reference: &[(f64, f64)]) -> f64 {
+    deviation_sum(times, heights, reference) / times.len() as f64
+}
+
+/// A gauge's error in % of the experiment's largest reading: [`gauge_deviation`] over the
+/// experiment's largest reading up to `end` \[s\].
 pub fn gauge_error(times: &[f64], heights: &[f64], reference: &[(f64, f64)], end: f64) -> f64 {
     let max = (reference.iter())
         .filter(|r| r.0 <= end)
         .map(|r| r.1)
         .fold(f64::NEG_INFINITY, f64::max);
-    let experiment = |t: f64| {
-        let k = (reference.partition_point(|r| r.0 < t)).min(reference.len() - 1);
-        reference[k].1
-    };
-    let sum: f64 = (times.iter().zip(heights))
-        .map(|(&t, &h)| (if h.is_nan() { 0.0 } else { h } - experiment(t)).abs())
-        .sum();
-    100.0 * sum / times.len() as f64 / max
+    100.0 * deviation_sum(times, heights, reference) / times.len() as f64 / max
 }
 
 fn increasing(name: &'static str, times: impl Iterator<Item = f64>) -> Result<(), GaugeInputError> {
@@ -120,6 +129,8 @@ mod tests {
         let e = gauge_error(&times, &heights, &reference, 1.0);
         let expected = 100.0 * (0.1 + 0.2 + 0.0 + 0.2 + 0.4) / 5.0 / 0.2;
         assert!((e - expected).abs() < 1e-12, "{e} against {expected}");
+        let d = gauge_deviation(&times, &heights, &reference);
+        assert!((d - 0.9 / 5.0).abs() < 1e-12, "{d}");
         // Past the experiment's last reading the last one is the reference.
         let e = gauge_error(&[3.0], &[0.5], &reference, 3.0);
         assert!((e - 100.0 * 0.1 / 0.4).abs() < 1e-12, "{e}");

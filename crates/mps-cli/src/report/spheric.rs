@@ -5,26 +5,22 @@
 
 use super::{cell, column, image, read_csv, run_case, ReportOptions, Section};
 use mps_core::io::{draw_chart, Chart, Curve};
+use mps_core::signal::impact_time;
+use mps_core::spheric::{gauge_deviation, gauge_error, END as SCORED, IMPACT_PRESSURE};
 use std::fmt::Write as _;
 
 /// Simulated time [s].
 const END: f64 = 3.0;
-/// The pressure a sensor must pass for its impact time [Pa].
-const IMPACT: f64 = 1000.0;
 /// The window of the pressure means [s].
 const WINDOW: (f64, f64) = (1.0, END);
 /// The presets run.
 const PRESETS: [&str; 2] = ["default", "legacy"];
-/// The end of the gauges' scored window (the validation matrix's) [s].
-const SCORED: f64 = 1.5;
 /// The gauge readings compared, with the suffix of their gauges' names in the case file.
 const READINGS: [(&str, &str); 2] = [("surface", ""), ("wetted length", "_wetted")];
 
-/// First time `p` exceeds [`IMPACT`], the peak, and the mean over [`WINDOW`].
+/// First time `p` exceeds [`IMPACT_PRESSURE`], the peak, and the mean over [`WINDOW`].
 fn pressure_measures(t: &[f64], p: &[f64]) -> [f64; 3] {
-    let impact = (t.iter().zip(p))
-        .find(|(_, p)| **p > IMPACT)
-        .map_or(f64::NAN, |(t, _)| *t);
+    let impact = impact_time(t, p, IMPACT_PRESSURE).unwrap_or(f64::NAN);
     let in_run = (t.iter().zip(p)).filter(|(t, _)| **t <= END);
     let peak = in_run.map(|(_, p)| *p).fold(f64::NAN, f64::max);
     let window: Vec<f64> = (t.iter().zip(p))
@@ -36,17 +32,6 @@ fn pressure_measures(t: &[f64], p: &[f64]) -> [f64; 3] {
         peak,
         window.iter().sum::<f64>() / window.len() as f64,
     ]
-}
-
-/// The experiment's value at time `t`: its sample nearest in time (`times` ascending).
-fn nearest(times: &[f64], values: &[f64], t: f64) -> f64 {
-    let k = times.partition_point(|&s| s < t).min(times.len() - 1);
-    let k = if k > 0 && (t - times[k - 1]) < (times[k] - t) {
-        k - 1
-    } else {
-        k
-    };
-    values[k]
 }
 
 /// One run's series: the pressure and gauge CSV files.
@@ -146,10 +131,7 @@ pub(super) fn section(options: &ReportOptions) -> anyhow::Result<Section> {
     );
     for name in ["H2", "H4"] {
         let h_exp = column(&experiment, &format!("{name}_m"))?;
-        let largest = (t_exp.iter().zip(&h_exp))
-            .filter(|(t, _)| **t <= SCORED)
-            .map(|(_, h)| *h)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let reference: Vec<(f64, f64)> = t_exp.iter().copied().zip(h_exp.iter().copied()).collect();
         let mut curves = Vec::new();
         for run in &runs {
             let tg = column(&run.gauges, "time_s")?;
@@ -158,14 +140,11 @@ pub(super) fn section(options: &ReportOptions) -> anyhow::Result<Section> {
                 let h: Vec<f64> = (column(&run.gauges, &format!("{name}{suffix}_m"))?.iter())
                     .map(|h| if h.is_nan() { 0.0 } else { *h })
                     .collect();
-                let mean_error = |end: f64| {
-                    let errors: Vec<f64> = (tg.iter().zip(&h))
-                        .filter(|(t, _)| **t <= end)
-                        .map(|(t, h)| (h - nearest(&t_exp, &h_exp, *t)).abs())
-                        .collect();
-                    errors.iter().sum::<f64>() / errors.len() as f64
-                };
-                let (error, scored) = (mean_error(END), 100.0 * mean_error(SCORED) / largest);
+                // The samples up to `end`, measured as the validation matrix measures them.
+                let until = |end: f64| tg.partition_point(|&t| t <= end);
+                let (all, scored) = (until(END), until(SCORED));
+                let error = gauge_deviation(&tg[..all], &h[..all], &reference);
+                let scored = gauge_error(&tg[..scored], &h[..scored], &reference, SCORED);
                 let _ = writeln!(
                     table,
                     "| {name}, {}, {reading} | {} | {} % |",
@@ -218,7 +197,9 @@ pub(super) fn section(options: &ReportOptions) -> anyhow::Result<Section> {
          wetted length of its line \
          (`docs/case-file.md`). The experiment's pressures carry an offset of about ±100 Pa \
          before the impact; its dry gauges read 0, our dry surface gauges NaN (counted as 0). No \
-         time shift.\n\n{table}\n{images}"
+         time shift. A gauge's deviation is the mean of |h − h_exp| over the run's samples (every \
+         `probes.interval` steps), h_exp the experiment's first reading at or after the sample \
+         (`mps_core::spheric`, the validation matrix's measure).\n\n{table}\n{images}"
     );
     Ok(Section {
         name: "spheric",
@@ -249,8 +230,5 @@ mod tests {
             .collect();
         let [impact, peak, mean] = pressure_measures(&t, &p);
         assert!((impact - 0.5).abs() < 1e-12 && peak == 5000.0 && mean == 2000.0);
-        assert_eq!(nearest(&[0.0, 1.0, 2.0], &[5.0, 6.0, 7.0], 1.4), 6.0);
-        assert_eq!(nearest(&[0.0, 1.0, 2.0], &[5.0, 6.0, 7.0], 1.6), 7.0);
-        assert_eq!(nearest(&[0.0, 1.0, 2.0], &[5.0, 6.0, 7.0], 9.0), 7.0);
     }
 }
