@@ -58,13 +58,18 @@ pub fn gauge_deviation(times: &[f64], heights: &[f64], reference: &[(f64, f64)])
     deviation_sum(times, heights, reference) / times.len() as f64
 }
 
+/// The experiment's largest reading up to `end` \[s\] (−∞ when none).
+fn largest_reading(reference: &[(f64, f64)], end: f64) -> f64 {
+    (reference.iter())
+        .filter(|r| r.0 <= end)
+        .map(|r| r.1)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// A gauge's error in % of the experiment's largest reading: [`gauge_deviation`] over the
 /// experiment's largest reading up to `end` \[s\].
 pub fn gauge_error(times: &[f64], heights: &[f64], reference: &[(f64, f64)], end: f64) -> f64 {
-    let max = (reference.iter())
-        .filter(|r| r.0 <= end)
-        .map(|r| r.1)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let max = largest_reading(reference, end);
     100.0 * deviation_sum(times, heights, reference) / times.len() as f64 / max
 }
 
@@ -105,10 +110,7 @@ pub fn checked_gauge_error(
     if !reference.first().is_some_and(|r| r.0 <= end) {
         return Err(GaugeInputError::NoReading(end));
     }
-    let max = (reference.iter())
-        .filter(|r| r.0 <= end)
-        .map(|r| r.1)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let max = largest_reading(reference, end);
     if max <= 0.0 {
         return Err(GaugeInputError::Dry(max));
     }

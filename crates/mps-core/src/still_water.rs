@@ -236,8 +236,7 @@ impl StillWater {
 
     /// Adds the state at `time` \[s\]: from `settled` on to the time series, and as the last state
     /// to the drift and the density error.
-    pub fn record<const D: usize>(&mut self, time: f64, state: StillState<'_, D>) {
-        let s = state;
+    pub fn record<const D: usize>(&mut self, time: f64, s: StillState<'_, D>) {
         if time >= self.settled {
             let fluid = self.fluid.iter();
             self.speed = (fluid.map(|&i| s.velocity[i].norm())).fold(self.speed, f64::max);
